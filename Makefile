@@ -1,0 +1,32 @@
+# One command each: `make run` (the default optimisation) and `make test` (the test suite).
+PY ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: run test test-all lint bench clean
+
+$(STAMP): pyproject.toml
+	$(PY) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q -e '.[dev]'
+	touch $(STAMP)
+
+run: $(STAMP)
+	$(BIN)/swing-mjx optimise configs/paper.toml --out runs/paper
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+test-all: $(STAMP)
+	$(BIN)/python -m pytest -q -m ''
+
+lint: $(STAMP)
+	$(BIN)/ruff check swing_mjx tests experiments
+	$(BIN)/ruff format --check swing_mjx tests experiments
+
+bench: $(STAMP)
+	$(BIN)/swing-mjx bench
+
+clean:
+	rm -rf $(VENV) runs

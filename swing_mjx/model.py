@@ -1,0 +1,200 @@
+"""The golfer-club model as MJCF, generated from the config (MacKenzie & Sprigings 2009, sec. 2.2).
+
+Six segments: Torso (hinge about `Tz`), Arm (hinges about `Sz` then its own long axis), and a
+four-segment club: Club_Proximal (hand + grip, wrist hinge), Club_Mid1, Club_Mid2, Club_Distal,
+joined by two-axis rotational spring-dampers (lead/lag about the segment's x, toe-up/down about its
+y; no twist). No contacts. Masses, lengths, CMs and inertias: Table 2 (config `segments.*`).
+
+Body frames of the club: x toward the toe, y toward the back of the face, z along the shaft toward
+the head. Table 2 puts the head's CM 4.7 cm behind the face, i.e. at `y = +4.7 cm` here.
+Joint values are the paper's angles in radians, except the wrist, whose MuJoCo value is
+`Q_Wrist - 180 deg` (0 = arm and club in line).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from . import config, geometry, outcomes, shaft
+
+ARM_JOINTS = ("torso", "shoulder", "arm", "wrist")
+SHAFT_JOINTS = ("s1x", "s1y", "s2x", "s2y", "s3x", "s3y")
+CLUB_BODIES = ("club_proximal", "club_mid1", "club_mid2", "club_distal")
+WRIST_OFFSET = np.pi  # Q_Wrist = qpos_wrist + pi
+
+
+def _v(a) -> str:
+    return " ".join(f"{x:.9g}" for x in np.asarray(a, float).ravel())
+
+
+def _quat(r: np.ndarray) -> np.ndarray:
+    q = np.zeros(4)
+    mujoco.mju_mat2Quat(q, np.asarray(r, float).ravel())
+    return q
+
+
+def _inertial(seg: dict, pos=None) -> str:
+    cm = seg["cm"] if pos is None else pos
+    return f'<inertial pos="{_v(cm)}" mass="{seg["mass"]:.9g}" diaginertia="{_v(seg["inertia"])}"/>'
+
+
+@dataclass(frozen=True)
+class Built:
+    """A compiled model plus what the outcome measures need (all SI, body frames)."""
+
+    mj: mujoco.MjModel
+    geom: geometry.Geometry
+    rigid: bool
+    ball: np.ndarray  # ball centre plane point (the clubhead point at the address)
+    head_depth: float  # distance along Club_Distal's z from its joint to the clubhead point
+    face_normal: np.ndarray  # outward face normal in Club_Distal's frame
+    qpos_init: np.ndarray
+    qvel_init: np.ndarray
+    address_q: np.ndarray  # paper angles (rad) of the address pose
+    hosel_depth: float
+    cam_right: np.ndarray
+    cam_up: np.ndarray
+    k: np.ndarray  # shaft joint stiffness (N m/rad) per shaft joint (zeros if rigid)
+    c: np.ndarray  # shaft joint damping (N m s/rad)
+    first_mode_cpm: float
+
+
+def mjcf(cfg: dict, g: geometry.Geometry, rigid: bool) -> str:
+    seg = config.segments(cfg)
+    torso_rot = np.column_stack(
+        [[1.0, 0.0, 0.0], np.cross(g.tz, [1.0, 0.0, 0.0]), g.tz]
+    )  # z along Tz
+    x_arm = g.sz - np.dot(g.sz, g.arm_dir) * g.arm_dir
+    x_arm /= np.linalg.norm(x_arm)
+    arm_rot = np.column_stack([x_arm, np.cross(g.arm_dir, x_arm), g.arm_dir])
+    club = g.club_rot
+
+    def rel(parent_rot, parent_pos, child_rot, child_pos):
+        return (
+            parent_rot.T @ (np.asarray(child_pos) - np.asarray(parent_pos)),
+            _quat(parent_rot.T @ child_rot),
+        )
+
+    tp, tq = g.hub, _quat(torso_rot)
+    ap, aq = rel(torso_rot, g.hub, arm_rot, g.shoulder)
+    cp, cq = rel(arm_rot, g.shoulder, club, g.wrist)
+    sz_local = arm_rot.T @ g.sz
+    lens = [seg[b]["length"] for b in CLUB_BODIES]
+    integ = {"euler": "Euler", "rk4": "RK4", "implicitfast": "implicitfast"}[cfg["sim"]["integrator"]]
+
+    def shaft_joints(i: int) -> str:
+        if rigid:
+            return ""
+        return (
+            f'<joint name="s{i}x" type="hinge" axis="1 0 0"/>'
+            f'<joint name="s{i}y" type="hinge" axis="0 1 0"/>'
+        )
+
+    def nested(i: int) -> str:
+        if i == len(CLUB_BODIES):
+            return ""
+        name = CLUB_BODIES[i]
+        return (
+            f'<body name="{name}" pos="0 0 {lens[i - 1]:.9g}">{shaft_joints(i)}'
+            f"{_inertial(seg[name])}{nested(i + 1)}</body>"
+        )
+
+    return f"""<mujoco model="swing_mjx">
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="{cfg["sim"]["dt"]:.9g}" gravity="0 0 {-cfg["sim"]["gravity"]:.9g}"
+          integrator="{integ}">
+    <flag contact="disable"/>
+  </option>
+  <worldbody>
+    <body name="torso" pos="{_v(tp)}" quat="{_v(tq)}">
+      <joint name="torso" type="hinge" axis="0 0 1"/>
+      {_inertial(seg["torso"], pos=[0, 0, 0])}
+      <body name="arm" pos="{_v(ap)}" quat="{_v(aq)}">
+        <joint name="shoulder" type="hinge" axis="{_v(sz_local)}"/>
+        <joint name="arm" type="hinge" axis="0 0 {g.arm_sign}"/>
+        {_inertial(seg["arm"])}
+        <body name="club_proximal" pos="{_v(cp)}" quat="{_v(cq)}">
+          <joint name="wrist" type="hinge" axis="0 -1 0"/>
+          {_inertial(seg["club_proximal"])}
+          {nested(1)}
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <actuator>
+    {"".join(f'<motor name="{j}" joint="{j}"/>' for j in ARM_JOINTS)}
+  </actuator>
+</mujoco>
+"""
+
+
+def face_normal_local(lie_deg: float, loft_deg: float) -> np.ndarray:
+    """Outward face normal in the club frame: square with `loft` when the shaft sits at `lie`."""
+    lie, loft = np.deg2rad(lie_deg), np.deg2rad(loft_deg)
+    # address frame: shaft z = (0, -cos lie, -sin lie), toe x = (0, -sin lie, cos lie), y = -x_world
+    n_world = np.array([np.cos(loft), 0.0, np.sin(loft)])
+    z = np.array([0.0, -np.cos(lie), -np.sin(lie)])
+    x = np.array([0.0, -np.sin(lie), np.cos(lie)])
+    y = np.cross(z, x)
+    return np.array([n_world @ x, n_world @ y, n_world @ z])
+
+
+def paper_q_to_qpos(q: np.ndarray, nq: int) -> np.ndarray:
+    qpos = np.zeros(nq)
+    qpos[:4] = q
+    qpos[3] -= WRIST_OFFSET
+    return qpos
+
+
+def build(cfg: dict) -> Built:
+    """Compile the model for a config; shaft stiffness calibrated from its flex (see shaft.py)."""
+    rigid = cfg["shaft"]["flex"] == "rigid"
+    g = geometry.derive(cfg["geometry"], config.segments(cfg), cfg["initial"]["q_deg"][1])
+    m = mujoco.MjModel.from_xml_string(mjcf(cfg, g, rigid))
+    k = np.zeros(len(SHAFT_JOINTS))
+    c = np.zeros(len(SHAFT_JOINTS))
+    f_cpm = float("inf")
+    if not rigid:
+        k, c, f_cpm = shaft.calibrate(cfg)
+        for i, name in enumerate(SHAFT_JOINTS):
+            j = m.joint(name).id
+            m.jnt_stiffness[j] = k[i]
+            m.dof_damping[m.jnt_dofadr[j]] = c[i]
+    seg = config.segments(cfg)
+    head_depth = seg["club_distal"]["cm"][2]
+    address_q = np.deg2rad(
+        [cfg["geometry"]["address_torso_deg"], g.address_q_shoulder_deg, 90.0, 180.0]
+    )
+    d = mujoco.MjData(m)
+    d.qpos[:] = paper_q_to_qpos(address_q, m.nq)
+    mujoco.mj_kinematics(m, d)
+    distal = m.body("club_distal").id
+    ball = d.xpos[distal] + d.xmat[distal].reshape(3, 3) @ np.array([0, 0, head_depth])
+    ball = ball + np.asarray(cfg["geometry"]["ball_offset"])
+    cam = cfg["camera"]
+    target = np.asarray(cam["target"])
+    cam_pos = np.array([target[0], target[1] - cam["distance"], cam["height"]])
+    cam_right, cam_up = outcomes.camera_axes(cam_pos, target)
+    q0 = np.deg2rad(cfg["initial"]["q_deg"])
+    qvel = np.zeros(m.nv)
+    qvel[0] = cfg["initial"]["torso_speed"]
+    return Built(
+        mj=m,
+        geom=g,
+        rigid=rigid,
+        ball=ball,
+        head_depth=head_depth,
+        face_normal=face_normal_local(cfg["geometry"]["club_lie_deg"], cfg["geometry"]["club_loft_deg"]),
+        qpos_init=paper_q_to_qpos(q0, m.nq),
+        qvel_init=qvel,
+        address_q=address_q,
+        hosel_depth=seg["club_distal"]["length"],
+        cam_right=cam_right,
+        cam_up=cam_up,
+        k=k,
+        c=c,
+        first_mode_cpm=f_cpm,
+    )

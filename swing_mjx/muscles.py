@@ -1,0 +1,94 @@
+"""Muscle torque generators (MacKenzie & Sprigings 2009, sec. 2.3, Table 1).
+
+Activation (eq. 1) and deactivation (eq. 2, with the deactivation constant in the second term):
+
+    T = Tm (1 - exp(-t/tau_act))                                  while on,
+    T = Tm [(1 - exp(-t/tau_act)) - (1 - exp(-t'/tau_deact))]     after switch-off,
+
+`t` since onset, `t'` since switch-off. Force-velocity (eq. 3) for shortening (`omega >= 0`, the
+joint moving in the downswing direction):
+
+    T_new = T (omega_max - omega) / (omega_max + Gamma omega),   clipped at 0 beyond omega_max.
+
+Eq. 3 is singular at `omega = -omega_max/Gamma`, and the joints start the downswing moving backwards
+(eccentric). For `omega < 0` we use a hyperbola in the spirit of van Soest & Bobbert (1993) that
+meets eq. 3 with the same value and slope at `omega = 0` and rises to `eccentric_max * T`:
+
+    T_new = T [e - (e - 1) b / (b - omega)],   b = (e - 1) omega_max / (1 + Gamma),
+
+so every generator's output lies in `[0, eccentric_max * Tm]`. Works on numpy or JAX arrays.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from .config import JOINTS
+
+
+@jax.tree_util.register_dataclass
+@dataclass(frozen=True)
+class MuscleParams:
+    """Per-generator constants (arrays of shape (4,), order torso, shoulder, arm, wrist)."""
+
+    tm: jax.Array
+    tau_act: jax.Array
+    tau_deact: jax.Array
+    omega_max: jax.Array
+    gamma: jax.Array
+    eccentric_max: jax.Array
+
+    @staticmethod
+    def from_config(cfg: dict) -> MuscleParams:
+        from .config import muscles
+
+        mus = muscles(cfg)
+
+        def col(k: str) -> jax.Array:
+            return jnp.asarray([mus[j][k] for j in JOINTS], dtype=float)
+
+        return MuscleParams(
+            tm=col("tm"),
+            tau_act=col("tau_act"),
+            tau_deact=col("tau_deact"),
+            omega_max=col("omega_max"),
+            gamma=col("gamma"),
+            eccentric_max=jnp.asarray(cfg["muscles"]["eccentric_max"], dtype=float),
+        )
+
+
+def activation(t, onset, duration, tau_act, tau_deact, xp=jnp):
+    """Eqs. 1-2 as a fraction of Tm; zero before onset."""
+    ton = xp.maximum(t - onset, 0.0)
+    toff = xp.maximum(t - onset - duration, 0.0)
+    a = (1.0 - xp.exp(-ton / tau_act)) - (1.0 - xp.exp(-toff / tau_deact))
+    return xp.where(t >= onset, xp.maximum(a, 0.0), 0.0)
+
+
+def force_velocity(omega, omega_max, gamma, eccentric_max, xp=jnp):
+    """Eq. 3 with the bounded eccentric branch (module docstring); a factor in [0, eccentric_max]."""
+    conc = xp.maximum((omega_max - omega) / (omega_max + gamma * xp.maximum(omega, 0.0)), 0.0)
+    b = (eccentric_max - 1.0) * omega_max / (1.0 + gamma)
+    ecc = eccentric_max - (eccentric_max - 1.0) * b / (b - xp.minimum(omega, 0.0))
+    return xp.where(omega >= 0.0, conc, ecc)
+
+
+def torque(t, omega, onset, duration, p: MuscleParams, tm_scale=1.0, omega_scale=1.0, xp=jnp):
+    """Torques (N m) of the four generators at time `t` given joint speeds `omega` (rad/s)."""
+    a = activation(t, onset, duration, p.tau_act, p.tau_deact, xp)
+    fv = force_velocity(omega, p.omega_max * omega_scale, p.gamma, p.eccentric_max, xp)
+    return p.tm * tm_scale * a * fv
+
+
+def wrist_stop(q_wrist, qd_wrist, q_min, k, c, xp=jnp):
+    """Passive torque (N m, uncocking positive) once the wrist cocks past `q_min` (rad)."""
+    pen = xp.maximum(q_min - q_wrist, 0.0)
+    return xp.where(pen > 0.0, k * pen - c * xp.minimum(qd_wrist, 0.0), 0.0)
+
+
+def numpy_params(p: MuscleParams) -> MuscleParams:
+    return jax.tree_util.tree_map(np.asarray, p)

@@ -1,0 +1,75 @@
+"""Shaft stiffness from a club fitter's frequency (cycles per minute, butt clamped, head on).
+
+Not in MacKenzie & Sprigings (2009); their sequel models the shaft. The three shaft joints (both
+axes, a round shaft) get stiffness `k_i = k_tip * profile_i`, rising linearly from tip to butt by
+`butt_tip_ratio`. `k_tip` is solved so that the lowest natural frequency of the linearised,
+butt-clamped club (Club_Proximal fixed, gravity off) equals the requested cpm: with `M` the mass
+matrix at the straight shaft and `K = diag(k)`, `omega^2` are the eigenvalues of `M^-1 K`, which
+scale linearly with `k_tip`, so one eigen-solve fixes it. Damping is stiffness-proportional,
+`c = (2 zeta / omega_1) k`, which gives the first mode the damping ratio `zeta`.
+"""
+
+from __future__ import annotations
+
+import mujoco
+
+from . import config
+import numpy as np
+
+FLEX_CPM = {"L": 220.0, "A": 235.0, "R": 250.0, "S": 265.0, "X": 280.0}
+
+
+def target_cpm(cfg: dict) -> float:
+    flex = cfg["shaft"]["flex"]
+    return FLEX_CPM[flex] if flex in FLEX_CPM else float(cfg["shaft"]["cpm"])
+
+
+def profile(butt_tip_ratio: float) -> np.ndarray:
+    """Relative stiffness of joints 1 (butt) .. 3 (tip), repeated for the x and y axes."""
+    p = np.linspace(butt_tip_ratio, 1.0, 3)
+    return np.repeat(p, 2)
+
+
+def clamped_mjcf(cfg: dict) -> str:
+    from .model import CLUB_BODIES, _inertial
+
+    seg = config.segments(cfg)
+    lens = [seg[b]["length"] for b in CLUB_BODIES]
+
+    def nested(i: int) -> str:
+        if i == len(CLUB_BODIES):
+            return ""
+        name = CLUB_BODIES[i]
+        return (
+            f'<body name="{name}" pos="0 0 {lens[i - 1]:.9g}">'
+            f'<joint name="s{i}x" type="hinge" axis="1 0 0"/>'
+            f'<joint name="s{i}y" type="hinge" axis="0 1 0"/>'
+            f"{_inertial(seg[name])}{nested(i + 1)}</body>"
+        )
+
+    return f"""<mujoco><option gravity="0 0 0" timestep="{cfg["sim"]["dt"]:.9g}">
+  <flag contact="disable"/></option>
+  <worldbody><body name="club_proximal">{_inertial(seg["club_proximal"])}{nested(1)}</body>
+  </worldbody></mujoco>"""
+
+
+def modes(m: mujoco.MjModel, k: np.ndarray) -> np.ndarray:
+    """Natural angular frequencies (rad/s, ascending) of the clamped club at the straight shaft."""
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    mass = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, mass, d.qM)
+    w2 = np.linalg.eigvals(np.linalg.solve(mass, np.diag(k)))
+    return np.sqrt(np.sort(np.real(w2)))
+
+
+def calibrate(cfg: dict) -> tuple[np.ndarray, np.ndarray, float]:
+    """Joint stiffness (N m/rad), damping (N m s/rad) and the achieved first-mode cpm."""
+    m = mujoco.MjModel.from_xml_string(clamped_mjcf(cfg))
+    p = profile(cfg["shaft"]["butt_tip_ratio"])
+    w1_unit = modes(m, p)[0]
+    w_target = target_cpm(cfg) / 60.0 * 2 * np.pi
+    k = p * (w_target / w1_unit) ** 2
+    w1 = modes(m, k)[0]
+    c = 2 * cfg["shaft"]["damping_ratio"] / w1 * k
+    return k, c, float(w1 / (2 * np.pi) * 60.0)
