@@ -54,6 +54,20 @@ class Params:
 
 @jax.tree_util.register_dataclass
 @dataclass(frozen=True)
+class Ref:
+    """A golfer's fitted 2D angles (deg) for the validation objective: polynomial coefficients
+    (3, degree + 1), highest power first, for torso, arm and club, valid up to `t_end` (s)."""
+
+    coef: jax.Array
+    t_end: jax.Array
+
+    @staticmethod
+    def none(degree: int = 6) -> Ref:
+        return Ref(coef=jnp.zeros((3, degree + 1)), t_end=jnp.asarray(-1.0))
+
+
+@jax.tree_util.register_dataclass
+@dataclass(frozen=True)
 class Summary:
     """What one swing streams out (angles deg, lengths m, speeds m/s, torques N m, time s)."""
 
@@ -68,6 +82,8 @@ class Summary:
     rc_x_max: jax.Array
     rc_z_min: jax.Array  # lowest clubhead point before impact
     finite: jax.Array  # bool: no NaN or inf anywhere
+    sse: jax.Array  # (3,) summed squared 2D-angle error against a Ref (deg^2)
+    n_ref: jax.Array  # samples that entered sse
 
 
 @dataclass(frozen=True)
@@ -76,8 +92,9 @@ class Simulator:
     mx: mjx.Model
     n_steps: int
     dt: float
-    summary: Callable
-    batch_summary: Callable
+    summary: Callable  # (timing (8,), Params, Ref) -> Summary
+    batch_summary: Callable  # (timing (P, 8), Params with leading P, Ref) -> Summary with leading P
+    summary_fn: Callable  # the same, not jit-compiled, to compose into larger jitted functions
     trajectory: Callable
     default_params: Params
 
@@ -89,6 +106,11 @@ def default_params(built: model.Built, cfg: dict) -> Params:
         stiffness=jnp.asarray(built.k, float),
         damping=jnp.asarray(built.c, float),
     )
+
+
+def broadcast(p: Params, n: int) -> Params:
+    """Params with a leading population axis of size n."""
+    return jax.tree_util.tree_map(lambda x: jnp.broadcast_to(x, (n,) + jnp.shape(x)), p)
 
 
 def timing_vector(cfg: dict) -> np.ndarray:
@@ -156,7 +178,7 @@ def make(built: model.Built, cfg: dict) -> Simulator:
         d = mjx.com_vel(mxp, d)
         return d, club_momentum(d)
 
-    def summary(timing: jax.Array, p: Params) -> Summary:
+    def summary(timing: jax.Array, p: Params, ref: Ref) -> Summary:
         mxp = with_params(p)
         I = COL  # noqa: N806
 
@@ -190,6 +212,12 @@ def make(built: model.Built, cfg: dict) -> Simulator:
                 "zmin": jnp.where(before & ~first, jnp.minimum(acc["zmin"], row[I["rc_z"]]), acc["zmin"]),
                 "finite": acc["finite"] & jnp.all(jnp.isfinite(row)),
             }
+            t = row[I["t"]]
+            use = t <= ref.t_end
+            err = row[I["ang_torso"] : I["ang_club"] + 1] - jax.vmap(jnp.polyval, (0, None))(ref.coef, t)
+            err = jnp.mod(err + 180.0, 360.0) - 180.0
+            upd["sse"] = acc["sse"] + jnp.where(use, err**2, 0.0)
+            upd["n"] = acc["n"] + use
             return (state, row, upd), None
 
         big = jnp.asarray(1e9)
@@ -197,6 +225,7 @@ def make(built: model.Built, cfg: dict) -> Simulator:
             "impact": jnp.asarray(False), "at": jnp.zeros(NS), "toe_max": -big, "lead_min": big,
             "plane_max": -big, "tpk": jnp.zeros(4), "exc": jnp.asarray(0.0), "chest": -big,
             "xmax": -big, "zmin": big, "finite": jnp.asarray(True),
+            "sse": jnp.zeros(3), "n": jnp.asarray(0),
         }
         prev0 = jnp.zeros(NS).at[I["t"]].set(-1.0)
         (_, _, acc), _ = jax.lax.scan(body, (init(mxp), prev0, acc0), None, length=n_steps)
@@ -205,6 +234,7 @@ def make(built: model.Built, cfg: dict) -> Simulator:
             lead_min=acc["lead_min"], plane_max=acc["plane_max"], torque_peak=acc["tpk"],
             range_excess_deg=acc["exc"], chest_violation=jnp.maximum(acc["chest"], 0.0),
             rc_x_max=acc["xmax"], rc_z_min=acc["zmin"], finite=acc["finite"],
+            sse=acc["sse"], n_ref=acc["n"],
         )
 
     def trajectory(timing: jax.Array, p: Params) -> tuple[jax.Array, jax.Array]:
@@ -220,9 +250,9 @@ def make(built: model.Built, cfg: dict) -> Simulator:
         return rows, qs
 
     summary_j = jax.jit(summary)
-    batch = jax.jit(jax.vmap(summary, in_axes=(0, None)))
+    batch = jax.jit(jax.vmap(summary, in_axes=(0, 0, None)))
     return Simulator(
         built=built, mx=mx, n_steps=n_steps, dt=dt, summary=summary_j,
-        batch_summary=batch, trajectory=jax.jit(trajectory),
+        batch_summary=batch, summary_fn=summary, trajectory=jax.jit(trajectory),
         default_params=default_params(built, cfg),
     )

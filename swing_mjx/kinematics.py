@@ -1,0 +1,101 @@
+"""A golfer's measured 2D kinematics: reading, filtering and polynomial fitting (paper sec. 2.1, 2.5).
+
+The CSV holds time and the three absolute 2D angles (torso, lead arm, club) as the paper's camera
+saw them, from the top of the backswing to impact. Its header names the columns with units:
+`time (s), torso (deg), arm (deg), club (deg)`. Each angle is low-pass filtered (Butterworth,
+fourth order overall: a second-order filter run forward and backward, which also removes the phase
+lag), the downswing starts at the first torso rotation toward the target, and each curve is fitted
+by a polynomial (6th degree, as the paper) in downswing time, whose R^2 is reported.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.signal import butter, filtfilt
+
+HEADER = ("time (s)", "torso (deg)", "arm (deg)", "club (deg)")
+
+
+class KinematicsError(ValueError):
+    """A malformed golfer file; the message is one line saying what and where."""
+
+
+@dataclass(frozen=True)
+class GolferFit:
+    t: np.ndarray  # downswing time of each sample (s)
+    angles: np.ndarray  # (n, 3) filtered angles (deg)
+    raw: np.ndarray  # (n, 3) raw angles (deg)
+    coef: np.ndarray  # (3, degree + 1), highest power first
+    r2: np.ndarray  # (3,)
+    t_end: float
+
+
+def _norm(h: str) -> str:
+    return " ".join(h.strip().lower().split())
+
+
+def read_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
+    """Time (s) and angles (n, 3) in degrees; raises KinematicsError naming the file and line."""
+    p = Path(path)
+    try:
+        text = p.read_text()
+    except OSError as e:
+        raise KinematicsError(f"golfer file '{p}': cannot read ({e.strerror})") from None
+    rows = [r for r in csv.reader(text.splitlines()) if r and not r[0].lstrip().startswith("#")]
+    if not rows:
+        raise KinematicsError(f"golfer file '{p}': empty")
+    head = tuple(_norm(h) for h in rows[0])
+    if head != HEADER:
+        raise KinematicsError(
+            f"golfer file '{p}' line 1: header must be '{', '.join(HEADER)}' (got '{', '.join(rows[0])}')"
+        )
+    data = []
+    for i, r in enumerate(rows[1:], start=2):
+        if len(r) != 4:
+            raise KinematicsError(f"golfer file '{p}' line {i}: expected 4 values, got {len(r)}")
+        try:
+            vals = [float(x) for x in r]
+        except ValueError:
+            raise KinematicsError(f"golfer file '{p}' line {i}: not a number in {r!r}") from None
+        if not all(math.isfinite(v) for v in vals):
+            raise KinematicsError(f"golfer file '{p}' line {i}: non-finite value in {r!r}")
+        data.append(vals)
+    if len(data) < 20:
+        raise KinematicsError(f"golfer file '{p}': need at least 20 samples (got {len(data)})")
+    a = np.asarray(data)
+    if np.any(np.diff(a[:, 0]) <= 0):
+        i = int(np.argmax(np.diff(a[:, 0]) <= 0)) + 3
+        raise KinematicsError(f"golfer file '{p}' line {i}: time must increase")
+    return a[:, 0], a[:, 1:]
+
+
+def fit(t: np.ndarray, ang: np.ndarray, cutoff_hz: float, degree: int) -> GolferFit:
+    """Filter, find the downswing start and fit each angle by a polynomial in downswing time."""
+    fs = 1.0 / np.median(np.diff(t))
+    if not cutoff_hz < fs / 2:
+        raise KinematicsError(f"golfer cutoff {cutoff_hz} Hz must be below the Nyquist {fs / 2:.1f} Hz")
+    b, a = butter(2, cutoff_hz / (fs / 2))
+    padlen = min(3 * max(len(a), len(b)), len(t) - 1)
+    filt = np.column_stack([filtfilt(b, a, ang[:, k], padlen=padlen) for k in range(3)])
+    # the torso angle grows toward the target in the downswing: start where it first rises
+    d = np.diff(filt[:, 0])
+    start = int(np.argmax(d > 0)) if np.any(d > 0) else 0
+    tt = t[start:] - t[start]
+    coef = np.zeros((3, degree + 1))
+    r2 = np.zeros(3)
+    for k in range(3):
+        y = filt[start:, k]
+        coef[k] = np.polyfit(tt, y, degree)
+        res = y - np.polyval(coef[k], tt)
+        r2[k] = 1.0 - np.sum(res**2) / np.sum((y - y.mean()) ** 2)
+    return GolferFit(t=tt, angles=filt[start:], raw=ang[start:], coef=coef, r2=r2, t_end=float(tt[-1]))
+
+
+def load(path: str | Path, cutoff_hz: float, degree: int) -> GolferFit:
+    t, ang = read_csv(path)
+    return fit(t, ang, cutoff_hz, degree)

@@ -1,0 +1,99 @@
+"""The same swings on MuJoCo's C engine: a reference for tests and the native peer for benchmarks.
+
+`trajectory` steps one swing with `mujoco.mj_step` in a Python loop, with the same muscle law and
+the same outcome measures as simulate.py (numpy instead of JAX). `population_rollout` runs a whole
+population with `mujoco.rollout`, one step at a time for all members at once (the muscle law needs
+each member's joint speeds every step), on all cores.
+"""
+
+from __future__ import annotations
+
+import os
+
+import mujoco
+import numpy as np
+
+from . import model, muscles, outcomes
+from .simulate import NS
+
+WRIST_OFFSET = np.array([0.0, 0.0, 0.0, model.WRIST_OFFSET])
+
+
+class _Law:
+    """Muscle law and wrist stop in numpy, for a batch of timing vectors (P, 8)."""
+
+    def __init__(self, cfg: dict, tm_scale: float = 1.0, omega_scale: float = 1.0):
+        self.p = muscles.numpy_params(muscles.MuscleParams.from_config(cfg))
+        pas = cfg["passive"]
+        self.stop = (np.deg2rad(pas["wrist_min_deg"]), pas["wrist_stop_stiffness"], pas["wrist_stop_damping"])
+        self.tm_scale, self.omega_scale = tm_scale, omega_scale
+
+    def __call__(self, t, q, qd, timing):
+        tau = muscles.torque(
+            t, qd, timing[..., :4], timing[..., 4:], self.p, self.tm_scale, self.omega_scale, xp=np
+        )
+        ctrl = tau.copy()
+        ctrl[..., 3] += muscles.wrist_stop(q[..., 3], qd[..., 3], *self.stop, xp=np)
+        return tau, ctrl
+
+
+def trajectory(built: model.Built, cfg: dict, timing: np.ndarray, n_steps: int) -> np.ndarray:
+    """Rows as in simulate.COLUMNS for one swing on the C engine."""
+    m = built.mj
+    d = mujoco.MjData(m)
+    d.qpos[:], d.qvel[:] = built.qpos_init, built.qvel_init
+    c = outcomes.consts_from(built)
+    law = _Law(cfg, cfg["timing"]["tm_scale"], cfg["timing"]["omega_scale"])
+    club = np.array([m.body(b).id for b in model.CLUB_BODIES])
+    m_club = m.body_mass[club].sum()
+
+    def momentum() -> np.ndarray:
+        w = d.cvel[club, :3]
+        v = d.cvel[club, 3:] + np.cross(w, d.xipos[club] - d.subtree_com[c.root])
+        return m.body_mass[club] @ v
+
+    mujoco.mj_forward(m, d)
+    mom_prev = momentum()
+    rows = np.zeros((n_steps, NS))
+    for k in range(n_steps):
+        t, q, qd = d.time, d.qpos[:4] + WRIST_OFFSET, d.qvel[:4].copy()
+        tau, ctrl = law(t, q, qd, timing)
+        d.ctrl[:] = ctrl
+        mujoco.mj_step(m, d)
+        s = outcomes.sample(d.xpos, d.xmat, d.cvel, d.subtree_com, c, xp=np)
+        mom = momentum()
+        f_hand = (mom - mom_prev) / m.opt.timestep - m_club * m.opt.gravity
+        mom_prev = mom
+        radial = -(f_hand @ d.xmat[c.prox].reshape(3, 3)[:, 2])
+        rows[k] = np.concatenate([[t], np.rad2deg(q), qd, tau, s, [radial]])
+    return rows
+
+
+def population_rollout(
+    built: model.Built, cfg: dict, timings: np.ndarray, n_steps: int, threads: int | None = None
+) -> np.ndarray:
+    """Final states (P, nstate) of a population, stepped together with `mujoco.rollout`."""
+    from mujoco import rollout
+
+    m = built.mj
+    p_size = timings.shape[0]
+    threads = threads or os.cpu_count() or 1
+    datas = [mujoco.MjData(m) for _ in range(threads)]
+    law = _Law(cfg)
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    d = mujoco.MjData(m)
+    d.qpos[:], d.qvel[:] = built.qpos_init, built.qvel_init
+    state0 = np.zeros(mujoco.mj_stateSize(m, spec))
+    mujoco.mj_getState(m, d, state0, spec)
+    state = np.tile(state0, (p_size, 1))
+    nq = m.nq
+    # full-physics state layout: time, qpos, qvel, act, ...
+    with rollout.Rollout(nthread=threads) as r:
+        for _ in range(n_steps):
+            t = state[0, 0]
+            q = state[:, 1 : 1 + 4] + WRIST_OFFSET
+            qd = state[:, 1 + nq : 1 + nq + 4]
+            _, ctrl = law(t, q, qd, timings)
+            st, _ = r.rollout(m, datas, state, ctrl[:, None, :], nstep=1, skip_checks=True)
+            state = st[:, 0, :]
+    return state

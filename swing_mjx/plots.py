@@ -1,0 +1,128 @@
+"""Figures: the paper's figures 6-9 for one swing, a stick-figure strobe, convergence and sweeps."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .simulate import COL  # noqa: E402
+
+JOINT_LABELS = ("Torso", "Shoulder", "Arm", "Wrist")
+
+
+def _upto(rows: np.ndarray, t_end: float | None) -> np.ndarray:
+    if t_end is None:
+        return rows
+    return rows[rows[:, COL["t"]] <= t_end + 1e-9]
+
+
+def swing_figures(rows: np.ndarray, out: Path, t_impact: float | None, title: str = "") -> list[Path]:
+    """Figures 7 (angles, clubhead velocity, torques), 8 (swing plane), 9 (shaft deflection)."""
+    r = _upto(rows, t_impact)
+    t = r[:, COL["t"]]
+    paths = []
+    fig, axs = plt.subplots(3, 1, figsize=(7, 9), sharex=True)
+    for j, lab in zip(("torso", "shoulder", "arm", "wrist"), JOINT_LABELS):
+        axs[0].plot(t, r[:, COL[f"q_{j}"]], label=f"Q_{lab}")
+    axs[0].set_ylabel("angle (deg)")
+    axs[0].legend(fontsize=8)
+    for k, lab in (("v_x", "Gx"), ("v_y", "Gy"), ("v_z", "Gz")):
+        axs[1].plot(t, r[:, COL[k]], label=lab)
+    axs[1].set_ylabel("clubhead velocity (m/s)")
+    axs[1].legend(fontsize=8)
+    for j, lab in zip(("torso", "shoulder", "arm", "wrist"), JOINT_LABELS):
+        axs[2].plot(t, r[:, COL[f"tau_{j}"]], label=f"M_{lab}")
+    axs[2].set_ylabel("muscle torque (N m)")
+    axs[2].set_xlabel("time (s)")
+    axs[2].legend(fontsize=8)
+    axs[0].set_title(title or "Segment angles, clubhead velocity and torques (cf. paper fig. 7)")
+    for ax in axs:
+        ax.grid(alpha=0.3)
+    paths.append(_save(fig, out / "fig7_angles_velocity_torques.png"))
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(t, r[:, COL["plane"]])
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("left-arm swing plane angle (deg, from -Gy)")
+    ax.set_title("Swing plane (cf. paper fig. 8)")
+    ax.grid(alpha=0.3)
+    paths.append(_save(fig, out / "fig8_swing_plane.png"))
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(t, 100 * r[:, COL["toe"]], label="toe-up (+) / toe-down (-)")
+    ax.plot(t, 100 * r[:, COL["lead"]], label="lead (+) / lag (-)")
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("clubhead deflection (cm)")
+    ax.set_title("Shaft deflection (cf. paper fig. 9)")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    paths.append(_save(fig, out / "fig9_shaft_deflection.png"))
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for k, lab in (("ang_torso", "torso"), ("ang_arm", "arm"), ("ang_club", "club")):
+        ax.plot(t, np.unwrap(np.deg2rad(r[:, COL[k]])) * 180 / np.pi, label=lab)
+    ax2 = ax.twinx()
+    ax2.plot(t, r[:, COL["radial"]], "k:", label="radial wrist force")
+    ax2.set_ylabel("radial force at the wrist (N)")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("2D angle from image right (deg)")
+    ax.set_title("Camera-projected angles and radial force (cf. paper fig. 6)")
+    ax.legend(fontsize=8, loc="upper left")
+    ax.grid(alpha=0.3)
+    paths.append(_save(fig, out / "fig6_camera_angles_radial_force.png"))
+    return paths
+
+
+def strobe(points: np.ndarray, times: np.ndarray, ball: np.ndarray, out: Path, every: float = 0.02) -> Path:
+    """Stick figures (points (T, 10, 3) from outcomes.skeleton) down the line and face on."""
+    fig, axs = plt.subplots(1, 2, figsize=(12, 6))
+    pick = np.unique(np.searchsorted(times, np.arange(times[0], times[-1] + 1e-9, every)).clip(0, len(times) - 1))
+    pick = np.append(pick, len(times) - 1)
+    cmap = plt.get_cmap("viridis")
+    views = ((1, 2, "down the line (looking toward the target, +Gx into the page)", -1), (0, 2, "face on", 1))
+    for ax, (i, j, name, flip) in zip(axs, views):
+        for n, k in enumerate(pick):
+            p = points[k]
+            col = cmap(n / max(len(pick) - 1, 1))
+            x = flip * p[:, i] if i == 1 else p[:, i]
+            ax.plot(x[:3], p[:3, j], "-", color="0.4", lw=2)
+            ax.plot(x[2:4], p[2:4, j], "-", color=col, lw=2)
+            ax.plot(x[3:8], p[3:8, j], "-", color=col, lw=1)
+            ax.plot(x[7:9], p[7:9, j], "-", color="k", lw=2)
+        bx = flip * ball[i] if i == 1 else ball[i]
+        ax.plot(bx, ball[j], "o", color="orange", ms=8, label="ball")
+        ax.axhline(0, color="green", lw=1)
+        ax.set_aspect("equal")
+        ax.set_title(name, fontsize=9)
+        ax.set_xlabel("-Gy (m)" if i == 1 else "Gx (m)")
+        ax.set_ylabel("Gz (m)")
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"Strobe every {1000 * every:.0f} ms, dark (top of backswing) to light (impact)")
+    return _save(fig, out / "strobe.png")
+
+
+def convergence(hist: np.ndarray, out: Path) -> Path:
+    """hist columns: generation, best, mean, worst (finite members)."""
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(hist[:, 0], hist[:, 1], label="best")
+    ax.plot(hist[:, 0], hist[:, 2], label="mean")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("fitness")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    ax.set_title("Convergence")
+    return _save(fig, out / "convergence.png")
+
+
+def _save(fig, path: Path) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
