@@ -1,0 +1,76 @@
+"""Config loading and the CLI's handling of bad input: one line, exit code 2, nothing written."""
+
+import pytest
+
+from swing_mjx import cli, config
+
+
+def test_defaults_and_paper_config_agree():
+    assert config.load("configs/paper.toml") == config.load()
+
+
+def test_round_trip(tmp_path):
+    cfg = config.load(overrides=["sim.dt=0.0001", "shaft.flex=S"])
+    p = tmp_path / "c.toml"
+    p.write_text(config.to_toml(cfg))
+    assert config.load(p) == cfg
+
+
+@pytest.mark.parametrize(
+    "override, words",
+    [
+        ("sim.dtt=0.1", ["sim.dtt", "unknown"]),
+        ("nosuch.key=1", ["nosuch", "unknown"]),
+        ("sim.dt='fast'", ["sim.dt", "number", "fast"]),
+        ("timing.duration=[0.1, -0.2, 0.1, 0.1]", ["timing.duration", "-0.2"]),
+        ("timing.onset=[0.0, 0.5, 0.1, 0.1]", ["timing.onset", "shoulder", "horizon"]),
+        ("sim.horizon=nan", ["sim.horizon", "finite"]),
+        ("sim.horizon=-1.0", ["sim.horizon", "-1.0"]),
+        ("shaft.flex='Z'", ["shaft.flex", "Z"]),
+        ("optimiser.population=2.5", ["optimiser.population", "integer"]),
+    ],
+)
+def test_bad_values_name_key_and_value(override, words):
+    with pytest.raises(config.ConfigError) as e:
+        config.load(overrides=[override])
+    msg = str(e.value)
+    assert "\n" not in msg
+    for w in words:
+        assert w in msg
+
+
+def test_bad_file(tmp_path):
+    p = tmp_path / "bad.toml"
+    p.write_text("[sim]\ndt = \n")
+    with pytest.raises(config.ConfigError, match="not valid TOML"):
+        config.load(p)
+    p.write_text("dt = 0.1\n")
+    with pytest.raises(config.ConfigError, match="inside a"):
+        config.load(p)
+    with pytest.raises(config.ConfigError, match="cannot read"):
+        config.load(tmp_path / "missing.toml")
+
+
+def test_nan_in_file(tmp_path):
+    p = tmp_path / "nan.toml"
+    p.write_text("[timing]\ntm_scale = nan\n")
+    with pytest.raises(config.ConfigError, match="timing.tm_scale"):
+        config.load(p)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["simulate", "configs/paper.toml", "--set", "sim.horizon=-0.3"],
+        ["simulate", "configs/paper.toml", "--set", "timing.duration=[0.1,0.1,-0.1,0.1]"],
+        ["simulate", "configs/paper.toml", "--set", "bogus.key=1"],
+        ["optimise", "configs/paper.toml", "--set", "optimiser.tournament=0"],
+        ["validate", "configs/paper.toml", "--set", "golfer.csv='missing.csv'"],
+    ],
+)
+def test_cli_bad_input_exit_2_nothing_written(tmp_path, capsys, args):
+    out = tmp_path / "run"
+    assert cli.main(args + ["--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("swing-mjx: error:")
+    assert not out.exists()

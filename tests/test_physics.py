@@ -1,0 +1,67 @@
+"""MJX against MuJoCo's C step on the same generated model; physics invariants."""
+
+import jax.numpy as jnp
+import mujoco
+import numpy as np
+import pytest
+
+from swing_mjx import config, model, native, simulate
+
+
+@pytest.fixture(scope="module")
+def both(sim, built, cfg):
+    tv = simulate.timing_vector(cfg)
+    rows, _ = sim.trajectory(jnp.asarray(tv), sim.default_params)
+    ref = native.trajectory(built, cfg, tv, sim.n_steps)
+    return np.asarray(rows), ref
+
+
+def test_mjx_matches_c_over_the_whole_downswing(both):
+    rows, ref = both
+    c = simulate.COL
+    q = slice(c["q_torso"], c["q_wrist"] + 1)
+    assert np.abs(rows[:, q] - ref[:, q]).max() < 0.05  # degrees, float32 MJX vs float64 C
+    v = slice(c["v_x"], c["v_z"] + 1)
+    assert np.abs(rows[:, v] - ref[:, v]).max() < 0.05  # m/s
+    assert np.abs(rows[:, c["toe"]] - ref[:, c["toe"]]).max() < 1e-3  # m
+
+
+def test_summary_matches_trajectory(sim, both, cfg):
+    rows, _ = both
+    s = sim.summary(jnp.asarray(simulate.timing_vector(cfg)), sim.default_params, simulate.Ref.none())
+    assert bool(s.impact)
+    c = simulate.COL
+    t = float(s.at_impact[c["t"]])
+    k = int(np.searchsorted(rows[:, 0], t))
+    x0, x1 = rows[k - 1, c["rc_x"]], rows[k, c["rc_x"]]
+    assert x0 < sim.built.ball[0] <= x1  # the two steps that bracket the crossing
+    assert float(s.at_impact[c["rc_x"]]) == pytest.approx(sim.built.ball[0], abs=1e-5)
+    before = rows[: k, c["toe"]]
+    assert float(s.toe_max) == pytest.approx(max(before.max(), rows[k, c["toe"]]), abs=1e-6)
+
+
+def _energy_run(integrator: str, dt: float, seconds: float) -> np.ndarray:
+    cfg = config.load(
+        overrides=[
+            f"sim.integrator='{integrator}'", f"sim.dt={dt}", "shaft.damping_ratio=0.0",
+            "passive.wrist_stop_stiffness=0.0", "passive.wrist_stop_damping=0.0",
+        ]
+    )
+    b = model.build(cfg)
+    m = b.mj
+    m.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
+    d = mujoco.MjData(m)
+    d.qpos[:], d.qvel[:] = b.qpos_init, b.qvel_init
+    d.qvel[4:] = 3.0  # set the shaft ringing too
+    e = []
+    for _ in range(int(seconds / dt)):
+        mujoco.mj_step(m, d)  # no ctrl: muscles off
+        e.append(d.energy.sum())
+    return np.asarray(e)
+
+
+def test_energy_is_conserved_without_muscles_and_damping():
+    e = _energy_run("rk4", 1e-4, 0.4)
+    assert np.ptp(e) / np.abs(e).max() < 1e-4
+    e_euler = _energy_run("euler", 2e-4, 0.4)  # the default integrator: bounded drift
+    assert np.ptp(e_euler) / np.abs(e_euler).max() < 0.02
