@@ -30,7 +30,7 @@ def skeleton_points(built, qpos: np.ndarray) -> np.ndarray:
     m = built.mj
     d = mujoco.MjData(m)
     c = outcomes.consts_from(built)
-    pts = np.zeros((len(qpos), 10, 3))
+    pts = np.zeros((len(qpos), 9, 3))
     for k, q in enumerate(qpos):
         d.qpos[:] = q
         mujoco.mj_kinematics(m, d)

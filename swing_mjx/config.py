@@ -126,7 +126,7 @@ def _schema() -> dict[str, dict[str, tuple[Any, str, Any]]]:
         "arm_torso_per_m": (100.0, "m/s per m", _nonneg),
         "arm_torso_clearance": (0.10, "m", _nonneg),
         "range_per_deg": (0.5, "m/s per deg", _nonneg),
-        "q_min_deg": ([-20.0, 0.0, -60.0, 60.0], "deg", None),
+        "q_min_deg": ([-20.0, -10.0, -60.0, 40.0], "deg", None),
         "q_max_deg": ([200.0, 150.0, 200.0, 200.0], "deg", None),
     }
     s["optimiser"] = {

@@ -62,6 +62,6 @@ def _energy_run(integrator: str, dt: float, seconds: float) -> np.ndarray:
 
 def test_energy_is_conserved_without_muscles_and_damping():
     e = _energy_run("rk4", 1e-4, 0.4)
-    assert np.ptp(e) / np.abs(e).max() < 1e-4
+    assert np.ptp(e) / np.abs(e).max() < 1e-8
     e_euler = _energy_run("euler", 2e-4, 0.4)  # the default integrator: bounded drift
-    assert np.ptp(e_euler) / np.abs(e_euler).max() < 0.02
+    assert np.ptp(e_euler) / np.abs(e_euler).max() < 1e-3
