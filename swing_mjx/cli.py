@@ -62,7 +62,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.cmd in ("optimise", "validate") and cfg["optimiser"]["objective"] == "validate":
             if not cfg["golfer"]["csv"]:
                 raise config.ConfigError("config key 'golfer.csv': the validation run needs a golfer file (got '')")
-            kinematics.load(cfg["golfer"]["csv"], cfg["golfer"]["cutoff_hz"], cfg["golfer"]["poly_degree"])
+            kinematics.load(
+            cfg["golfer"]["csv"], cfg["golfer"]["cutoff_hz"], cfg["golfer"]["poly_degree"], cfg["golfer"]["start"]
+        )
         if args.out is not None and args.out.exists() and not args.out.is_dir():
             raise config.ConfigError(f"--out '{args.out}': exists and is not a directory")
     except (config.ConfigError, kinematics.KinematicsError) as e:
@@ -79,7 +81,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.cmd == "bench":
         from . import bench
 
-        res = bench.run(cfg, quick=args.quick, log=lambda s: print(s, file=sys.stderr, flush=True))
+        res = bench.run_bench(
+            cfg, quick=args.quick, log=lambda s: print(s, file=sys.stderr, flush=True), overrides=args.set
+        )
         if args.json:
             print(json.dumps(res))
         else:

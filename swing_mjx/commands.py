@@ -41,7 +41,7 @@ def skeleton_points(built, qpos: np.ndarray) -> np.ndarray:
 def write_swing(out: Path, prob: run.Problem, x: np.ndarray, rep: dict, name: str = "") -> list[Path]:
     """Trajectory (.npz), figures 6-9 and the strobe of one swing into `out`."""
     out.mkdir(parents=True, exist_ok=True)
-    timing, p = prob.member(jnp.asarray(x))
+    timing, p = prob.member(jnp.asarray(x), prob.sim.default_params)
     rows, qpos = prob.sim.trajectory(timing, p)
     rows, qpos = np.asarray(rows), np.asarray(qpos)
     t_imp = rep["impact_time_s"]
@@ -124,4 +124,4 @@ def optimise(cfg: dict, out: Path | None, resume: bool, as_json: bool) -> int:
 def sweep(cfg: dict, out: Path | None, quick: bool) -> int:
     from . import sweep as sw
 
-    return sw.run(cfg, out, quick, log=_log)
+    return sw.run_sweep(cfg, out, quick, log=_log)

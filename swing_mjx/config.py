@@ -131,8 +131,8 @@ def _schema() -> dict[str, dict[str, tuple[Any, str, Any]]]:
     }
     s["optimiser"] = {
         "objective": ("speed", "speed/validate", lambda v: v in ("speed", "validate")),
-        "population": (256, "-", lambda v: v >= 4),
-        "generations": (40, "-", lambda v: v >= 1),
+        "population": (512, "-", lambda v: v >= 4),
+        "generations": (100, "-", lambda v: v >= 1),
         "elite": (4, "-", _nonneg),
         "tournament": (3, "-", lambda v: v >= 1),
         "crossover_rate": (0.9, "-", lambda v: 0 <= v <= 1),
@@ -140,7 +140,7 @@ def _schema() -> dict[str, dict[str, tuple[Any, str, Any]]]:
         "mutation_scale": (0.15, "x range", _nonneg),
         "mutation_decay": (2.0, "-", _nonneg),
         "seed": (0, "-", None),
-        "checkpoint_every": (5, "generations", lambda v: v >= 1),
+        "checkpoint_every": (10, "generations", lambda v: v >= 1),
         "onset_bounds": ([0.0, 0.25], "s", None),
         "duration_bounds": ([0.0, 0.40], "s", None),
         "tm_scale_bounds": ([0.7, 1.3], "-", None),
@@ -153,6 +153,8 @@ def _schema() -> dict[str, dict[str, tuple[Any, str, Any]]]:
         "csv": ("", "path", None),
         "cutoff_hz": (12.0, "Hz", _pos),
         "poly_degree": (6, "-", lambda v: 1 <= v <= 12),
+        # downswing start: "torso" = first torso rotation toward the target (the paper), "file" = t = 0
+        "start": ("torso", "torso/file", lambda v: v in ("torso", "file")),
     }
     s["sweep"] = {
         "flexes": (["L", "A", "R", "S", "X", "rigid"], "-", None),

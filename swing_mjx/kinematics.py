@@ -74,28 +74,37 @@ def read_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     return a[:, 0], a[:, 1:]
 
 
-def fit(t: np.ndarray, ang: np.ndarray, cutoff_hz: float, degree: int) -> GolferFit:
-    """Filter, find the downswing start and fit each angle by a polynomial in downswing time."""
+def fit(t: np.ndarray, ang: np.ndarray, cutoff_hz: float, degree: int, start: str = "torso") -> GolferFit:
+    """Filter, find the downswing start and fit each angle by a polynomial in downswing time.
+
+    `start="torso"`: the downswing starts at the first torso rotation toward the target (the
+    paper); `start="file"`: at the file's first sample."""
     fs = 1.0 / np.median(np.diff(t))
     if not cutoff_hz < fs / 2:
         raise KinematicsError(f"golfer cutoff {cutoff_hz} Hz must be below the Nyquist {fs / 2:.1f} Hz")
     b, a = butter(2, cutoff_hz / (fs / 2))
-    padlen = min(3 * max(len(a), len(b)), len(t) - 1)
+    padlen = len(t) - 1  # a long odd extension: far smaller end transients than the default
     filt = np.column_stack([filtfilt(b, a, ang[:, k], padlen=padlen) for k in range(3)])
     # the torso angle grows toward the target in the downswing: start where it first rises
     d = np.diff(filt[:, 0])
-    start = int(np.argmax(d > 0)) if np.any(d > 0) else 0
-    tt = t[start:] - t[start]
+    i0 = (int(np.argmax(d > 0)) if np.any(d > 0) else 0) if start == "torso" else 0
+    tt = t[i0:] - t[i0]
     coef = np.zeros((3, degree + 1))
     r2 = np.zeros(3)
     for k in range(3):
-        y = filt[start:, k]
+        y = filt[i0:, k]
         coef[k] = np.polyfit(tt, y, degree)
         res = y - np.polyval(coef[k], tt)
         r2[k] = 1.0 - np.sum(res**2) / np.sum((y - y.mean()) ** 2)
-    return GolferFit(t=tt, angles=filt[start:], raw=ang[start:], coef=coef, r2=r2, t_end=float(tt[-1]))
+    return GolferFit(t=tt, angles=filt[i0:], raw=ang[i0:], coef=coef, r2=r2, t_end=float(tt[-1]))
 
 
-def load(path: str | Path, cutoff_hz: float, degree: int) -> GolferFit:
+def load(path: str | Path, cutoff_hz: float, degree: int, start: str = "torso") -> GolferFit:
     t, ang = read_csv(path)
-    return fit(t, ang, cutoff_hz, degree)
+    return fit(t, ang, cutoff_hz, degree, start)
+
+
+def write_csv(path: str | Path, t: np.ndarray, ang: np.ndarray, comment: str = "") -> None:
+    lines = [f"# {c}" for c in comment.splitlines()] + [", ".join(HEADER)]
+    lines += [f"{a:.4f}, {b:.4f}, {c:.4f}, {d:.4f}" for a, (b, c, d) in zip(t, ang)]
+    Path(path).write_text("\n".join(lines) + "\n")

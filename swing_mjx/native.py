@@ -30,7 +30,7 @@ class _Law:
 
     def __call__(self, t, q, qd, timing):
         tau = muscles.torque(
-            t, qd, timing[..., :4], timing[..., 4:], self.p, self.tm_scale, self.omega_scale, xp=np
+            t, qd, timing[..., :4], timing[..., 4:8], self.p, self.tm_scale, self.omega_scale, xp=np
         )
         ctrl = tau.copy()
         ctrl[..., 3] += muscles.wrist_stop(q[..., 3], qd[..., 3], *self.stop, xp=np)

@@ -126,3 +126,56 @@ def _save(fig, path: Path) -> Path:
     fig.savefig(path, dpi=90)
     plt.close(fig)
     return path
+
+
+def sweep_figures(table: list, cols: tuple, curves: dict, out: Path) -> list[Path]:
+    """Deflection curves of one fixed swing per flex; speed, loft and face angle against cpm."""
+    ci = {c: i for i, c in enumerate(cols)}
+    fig, axs = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
+    for f, (rows, t_imp) in curves.items():
+        r = _upto(rows, t_imp)
+        axs[0].plot(r[:, COL["t"]], 100 * r[:, COL["toe"]], label=f)
+        axs[1].plot(r[:, COL["t"]], 100 * r[:, COL["lead"]], label=f)
+    axs[0].set_ylabel("toe-up (+) deflection (cm)")
+    axs[1].set_ylabel("lead (+) deflection (cm)")
+    axs[1].set_xlabel("time (s)")
+    axs[0].legend(fontsize=8)
+    axs[0].set_title("One fixed swing with each shaft")
+    for ax in axs:
+        ax.grid(alpha=0.3)
+    paths = [_save(fig, out / "sweep_deflections.png")]
+    fig, axs = plt.subplots(1, 3, figsize=(13, 4))
+    for kind, mk in (("optimised", "o-"), ("fixed", "s--")):
+        rs = [r for r in table if r[ci["run"]] == kind and np.isfinite(r[ci["cpm"]])]
+        cpm = [r[ci["cpm"]] for r in rs]
+        for ax, key, lab in zip(axs, ("gx", "loft_deg", "face_deg"), ("Gx at impact (m/s)", "dynamic loft (deg)", "face angle (deg, open +)")):
+            ax.plot(cpm, [np.nan if r[ci[key]] is None else r[ci[key]] for r in rs], mk, label=kind)
+            ax.set_xlabel("shaft frequency (cpm)")
+            ax.set_ylabel(lab)
+            ax.grid(alpha=0.3)
+    axs[0].legend(fontsize=8)
+    paths.append(_save(fig, out / "sweep_vs_cpm.png"))
+    return paths
+
+
+def golfer_fit(prob, x: np.ndarray, out: Path) -> Path:
+    """The model's 2D angles against the golfer's filtered data and polynomial fits (paper fig. 6)."""
+    import jax.numpy as jnp
+
+    g = prob.golfer
+    timing, p = prob.member(jnp.asarray(x), prob.sim.default_params)
+    rows, _ = prob.sim.trajectory(timing, p)
+    r = _upto(np.asarray(rows), g.t_end)
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for k, (key, lab) in enumerate((("ang_torso", "torso"), ("ang_arm", "arm"), ("ang_club", "club"))):
+        fit = np.polyval(g.coef[k], r[:, COL["t"]])
+        model = fit + (np.mod(r[:, COL[key]] - fit + 180.0, 360.0) - 180.0)
+        line = ax.plot(r[:, COL["t"]], model, label=f"model {lab}")[0]
+        ax.plot(g.t, g.raw[:, k], ".", ms=2, color=line.get_color(), alpha=0.4, label=f"golfer {lab} (raw)")
+        ax.plot(g.t, np.polyval(g.coef[k], g.t), "--", color=line.get_color(), lw=1, label=f"fit R2={g.r2[k]:.4f}")
+    ax.set_xlabel("downswing time (s)")
+    ax.set_ylabel("2D angle from image right (deg)")
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(alpha=0.3)
+    ax.set_title("Validation: model against the golfer (cf. paper fig. 6)")
+    return _save(fig, out / "validation_fit.png")

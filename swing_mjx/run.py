@@ -35,8 +35,8 @@ class Problem:
     hi: np.ndarray
     ref: simulate.Ref
     golfer: kinematics.GolferFit | None
-    evaluate: Callable  # x (P, n) -> (fitness (P,), penalty total (P,), gx (P,))
-    member: Callable  # x (n,) -> (timing (8,), Params)
+    evaluate: Callable  # (x (P, n), shaft Params) -> (fitness (P,), penalty total (P,), gx (P,))
+    member: Callable  # (x (n,) or (P, n), base Params) -> (timing, Params)
 
 
 def _names(objective: str) -> tuple[str, ...]:
@@ -60,23 +60,20 @@ def make_problem(cfg: dict, sim: simulate.Simulator | None = None) -> Problem:
     if objective == "validate":
         if not cfg["golfer"]["csv"]:
             raise config.ConfigError("config key 'golfer.csv': the validation run needs a golfer file (got '')")
-        golfer = kinematics.load(cfg["golfer"]["csv"], cfg["golfer"]["cutoff_hz"], cfg["golfer"]["poly_degree"])
+        golfer = kinematics.load(
+            cfg["golfer"]["csv"], cfg["golfer"]["cutoff_hz"], cfg["golfer"]["poly_degree"], cfg["golfer"]["start"]
+        )
         ref = simulate.Ref(coef=jnp.asarray(golfer.coef), t_end=jnp.asarray(golfer.t_end))
-    base = sim.default_params
     ball = jnp.asarray(sim.built.ball)
     pen = cfg["penalty"]
 
-    def member(x):
-        timing = x[..., :8]
+    def member(x, base: simulate.Params):
+        """Timing and per-member Params; the shaft (and, for speed runs, the scales) from `base`."""
+        lead = x.shape[:-1]
+        p = jax.tree_util.tree_map(lambda a: jnp.broadcast_to(a, lead + jnp.shape(a)), base)
         if objective == "validate":
-            p = simulate.Params(
-                tm_scale=x[..., 8], omega_scale=x[..., 9],
-                stiffness=jnp.broadcast_to(base.stiffness, x.shape[:-1] + (6,)),
-                damping=jnp.broadcast_to(base.damping, x.shape[:-1] + (6,)),
-            )
-        else:
-            p = simulate.broadcast(base, x.shape[0]) if x.ndim == 2 else base
-        return timing, p
+            p = simulate.Params(tm_scale=x[..., 8], omega_scale=x[..., 9], stiffness=p.stiffness, damping=p.damping)
+        return x[..., :8], p
 
     def fitness(s: simulate.Summary):
         f_speed, pens = objectives.speed_fitness(s, ball, pen)
@@ -87,8 +84,8 @@ def make_problem(cfg: dict, sim: simulate.Simulator | None = None) -> Problem:
             return f, sum(pens.values()), gx
         return f_speed, sum(pens.values()), gx
 
-    def evaluate(x):
-        timing, p = member(x)
+    def evaluate(x, base: simulate.Params):
+        timing, p = member(x, base)
         s = jax.vmap(sim.summary_fn, in_axes=(0, 0, None))(timing, p, ref)
         return jax.vmap(fitness)(s)
 
@@ -117,6 +114,32 @@ def _sharding(pop: int):
         return None
     mesh = jax.sharding.Mesh(np.array(devs), ("pop",))
     return jax.sharding.NamedSharding(mesh, jax.sharding.PartitionSpec("pop"))
+
+
+def make_steps(cfg: dict, prob: Problem) -> tuple[Callable, Callable]:
+    """The GA's first evaluation and its generation step, each one jit-compiled function."""
+    pop = int(cfg["optimiser"]["population"])
+    gp = ga_params(cfg, prob)
+    shard = _sharding(pop)
+
+    def evaluate(x, base):
+        if shard is not None:
+            x = jax.lax.with_sharding_constraint(x, shard)
+        return prob.evaluate(x, base)
+
+    @jax.jit
+    def first(key, base):
+        st = optimiser.init(key, gp, pop)
+        f, pen, gx = evaluate(st.pop, base)
+        return optimiser.tell(st, st.pop, f), f, pen, gx
+
+    @jax.jit
+    def step(key, st, base):
+        x = optimiser.ask(key, st, gp)
+        f, pen, gx = evaluate(x, base)
+        return optimiser.tell(st, x, f), f, pen, gx
+
+    return first, step
 
 
 HIST_COLS = ("generation", "best", "mean", "worst", "best_penalty", "best_gx", "elapsed_s")
@@ -151,32 +174,20 @@ def _load_checkpoint(path: Path) -> tuple[optimiser.GAState, list[list[float]]]:
 def optimise(
     cfg: dict, out: Path | None = None, resume: bool = False, prob: Problem | None = None,
     log: Callable[[str], None] | None = None, stop_after: int | None = None,
+    base: simulate.Params | None = None, step_fns: tuple | None = None,
 ) -> dict:
-    """Run the GA; returns {'best_x', 'best_f', 'history', 'names'}. Writes checkpoints under `out`."""
+    """Run the GA; returns {'best_x', 'best_f', 'history', 'names', 'state'}.
+
+    Checkpoints go under `out`. `base` sets the shaft (traced: a new shaft does not recompile);
+    `step_fns` reuses the compiled functions of an earlier call (`make_steps`).
+    """
     log = log or (lambda s: print(s, file=sys.stderr, flush=True))
     prob = prob or make_problem(cfg)
     opt = cfg["optimiser"]
     pop, gens = int(opt["population"]), int(opt["generations"])
-    gp = ga_params(cfg, prob)
-    shard = _sharding(pop)
+    base = prob.sim.default_params if base is None else base
+    first, step = step_fns or make_steps(cfg, prob)
     base_key = jax.random.PRNGKey(int(opt["seed"]))
-
-    def evaluate(x):
-        if shard is not None:
-            x = jax.lax.with_sharding_constraint(x, shard)
-        return prob.evaluate(x)
-
-    @jax.jit
-    def first(key):
-        st = optimiser.init(key, gp, pop)
-        f, pen, gx = evaluate(st.pop)
-        return optimiser.tell(st, st.pop, f), f, pen, gx
-
-    @jax.jit
-    def step(key, st):
-        x = optimiser.ask(key, st, gp)
-        f, pen, gx = evaluate(x)
-        return optimiser.tell(st, x, f), f, pen, gx
 
     ckpt = out / "checkpoint.npz" if out is not None else None
     hist: list[list[float]] = []
@@ -190,9 +201,9 @@ def optimise(
     for g in range(g0, gens + 1):
         key = jax.random.fold_in(base_key, g)
         if g == 0:
-            state, f, pen, gx = first(key)
+            state, f, pen, gx = first(key, base)
         else:
-            state, f, pen, gx = step(key, state)
+            state, f, pen, gx = step(key, state, base)
         f = np.asarray(f)
         ok = f > objectives.WORST / 2
         i = int(np.argmax(f))
@@ -224,9 +235,11 @@ def write_history(path: Path, hist: np.ndarray) -> None:
     _write_atomic(path, w)
 
 
-def evaluate_member(prob: Problem, x: np.ndarray) -> tuple[simulate.Summary, dict, float]:
+def evaluate_member(
+    prob: Problem, x: np.ndarray, base: simulate.Params | None = None
+) -> tuple[simulate.Summary, dict, float]:
     """Full report of one member (its summary, report dict and fitness)."""
-    timing, p = prob.member(jnp.asarray(x))
+    timing, p = prob.member(jnp.asarray(x), prob.sim.default_params if base is None else base)
     s = prob.sim.summary(timing, p, prob.ref)
     f, pens = objectives.speed_fitness(s, jnp.asarray(prob.sim.built.ball), prob.cfg["penalty"])
     r = report.swing_report(s, float(f), {k: float(v) for k, v in pens.items()})

@@ -1,0 +1,187 @@
+"""Benchmark: the MJX batched fitness evaluation against MuJoCo's C engine, same model and swings.
+
+Both sides run the full downswing with the muscle law on the model the config generates, at the
+config's time step and horizon:
+
+* MJX: `run.make_problem(cfg).evaluate`, i.e. the scan with the muscle law, impact detection and the
+  speed fitness, `vmap`ped over the population and sharded over one XLA host device per core;
+* native: `mujoco.rollout` stepping the whole population one step at a time on all cores (a
+  persistent thread pool), the muscle law in numpy between steps (it needs each member's joint
+  speeds every step). A single-threaded `mj_step` loop is timed too, for scale.
+
+Also: the cold compile time and the warm start from JAX's persistent compilation cache (each in a
+fresh process), peak memory (max RSS) and how the cost grows with population and horizon.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from typing import Callable
+
+import jax
+import jax.numpy as jnp
+import mujoco
+import numpy as np
+
+from . import config, model, native, run, simulate
+
+
+def _pop(key: jax.Array, prob: run.Problem, n: int) -> jax.Array:
+    lo, hi = jnp.asarray(prob.lo), jnp.asarray(prob.hi)
+    return lo + jax.random.uniform(key, (n, lo.shape[0])) * (hi - lo)
+
+
+def _time(f: Callable[[], object], repeats: int) -> float:
+    best = np.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        f()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def mjx_eval(prob: run.Problem, pop: int, repeats: int = 2) -> dict:
+    shard = run._sharding(pop)
+    x = _pop(jax.random.PRNGKey(pop), prob, pop)
+    if shard is not None:
+        x = jax.device_put(x, shard)
+    f = jax.jit(prob.evaluate)
+    base = prob.sim.default_params
+    t0 = time.perf_counter()
+    jax.block_until_ready(f(x, base))
+    first = time.perf_counter() - t0
+    sec = _time(lambda: jax.block_until_ready(f(x, base)), repeats)
+    steps = prob.sim.n_steps
+    return {"population": pop, "seconds": sec, "first_call_s": first, "swings_per_s": pop / sec,
+            "steps_per_s": pop * steps / sec, "devices": len(jax.devices()) if shard is not None else 1}
+
+
+def native_eval(built: model.Built, cfg: dict, prob: run.Problem, pop: int, n_steps: int, repeats: int = 1) -> dict:
+    x = np.asarray(_pop(jax.random.PRNGKey(pop), prob, pop))[:, :8]
+    threads = os.cpu_count() or 1
+    native.population_rollout(built, cfg, x[: min(pop, 8)], 5, threads)  # warm the pool
+    sec = _time(lambda: native.population_rollout(built, cfg, x, n_steps, threads), repeats)
+    return {"population": pop, "seconds": sec, "swings_per_s": pop / sec, "steps_per_s": pop * n_steps / sec,
+            "threads": threads}
+
+
+def native_single(built: model.Built, n_steps: int) -> dict:
+    m = built.mj
+    d = mujoco.MjData(m)
+    d.qpos[:], d.qvel[:] = built.qpos_init, built.qvel_init
+    t0 = time.perf_counter()
+    for _ in range(n_steps):
+        mujoco.mj_step(m, d)
+    sec = time.perf_counter() - t0
+    return {"steps_per_s": n_steps / sec, "note": "one thread, C step only, no muscle law"}
+
+
+_COMPILE_SNIPPET = r"""
+import json, sys, time, os
+t0 = time.perf_counter()
+import jax
+jax.config.update("jax_compilation_cache_dir", sys.argv[1])
+jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
+jax.config.update("jax_persistent_cache_min_entry_size_bytes", -1)
+from swing_mjx import config, run
+cfg = config.load(None, json.loads(sys.argv[2]))
+prob = run.make_problem(cfg)
+x = jax.numpy.tile(jax.numpy.asarray((prob.lo + prob.hi) / 2), (int(sys.argv[3]), 1))
+t1 = time.perf_counter()
+jax.block_until_ready(jax.jit(prob.evaluate)(x, prob.sim.default_params))
+t2 = time.perf_counter()
+import resource
+print(json.dumps({"import_build_s": t1 - t0, "compile_and_run_s": t2 - t1,
+                  "max_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+"""
+
+
+def compile_times(overrides: list[str], pop: int) -> dict:
+    """Cold compile, then warm start from the persistent cache, each in a fresh process."""
+    with tempfile.TemporaryDirectory() as cache:
+        res = {}
+        for name in ("cold", "warm"):
+            out = subprocess.run(
+                [sys.executable, "-c", _COMPILE_SNIPPET, cache, json.dumps(overrides), str(pop)],
+                capture_output=True, text=True, check=True,
+            )
+            res[name] = json.loads(out.stdout.strip().splitlines()[-1])
+    return res
+
+
+def run_bench(cfg: dict, quick: bool = False, log: Callable[[str], None] = print, overrides: list[str] | None = None) -> dict:
+    pops = [64, 256, 1024] if quick else [64, 256, 1024, 4096]
+    horizons = [0.1, 0.2, 0.4] if not quick else [0.1, 0.4]
+    built = model.build(cfg)
+    prob = run.make_problem(cfg, simulate.make(built, cfg))
+    n_steps = prob.sim.n_steps
+    res: dict = {
+        "machine": {"platform": platform.platform(), "processor": platform.processor() or platform.machine(),
+                    "cpus": os.cpu_count(), "jax_devices": [str(d) for d in jax.devices()]},
+        "versions": {"jax": jax.__version__, "jaxlib": jax.lib.__version__ if hasattr(jax.lib, "__version__") else "",
+                     "mujoco": mujoco.__version__, "python": platform.python_version()},
+        "date": time.strftime("%Y-%m-%d"),
+        "model": {"nq": built.mj.nq, "dt": prob.sim.dt, "horizon_s": cfg["sim"]["horizon"], "n_steps": n_steps,
+                  "integrator": cfg["sim"]["integrator"]},
+        "mjx": [], "native": [],
+    }
+    for p in pops:
+        r = mjx_eval(prob, p)
+        log(f"mjx     P={p:5d}: {r['seconds']:.3f} s  {r['swings_per_s']:9.1f} swings/s  {r['steps_per_s']:12.0f} steps/s")
+        res["mjx"].append(r)
+        nat_steps = n_steps if (not quick or p <= 256) else n_steps
+        r = native_eval(built, cfg, prob, p, nat_steps)
+        log(f"native  P={p:5d}: {r['seconds']:.3f} s  {r['swings_per_s']:9.1f} swings/s  {r['steps_per_s']:12.0f} steps/s")
+        res["native"].append(r)
+    res["native_single_thread_c_step"] = native_single(built, 20000)
+    big_m, big_n = res["mjx"][-1], res["native"][-1]
+    res["ratio_mjx_over_native"] = big_m["steps_per_s"] / big_n["steps_per_s"]
+    res["ratio_by_population"] = {
+        str(a["population"]): a["steps_per_s"] / b["steps_per_s"] for a, b in zip(res["mjx"], res["native"])
+    }
+    hp = 256
+    res["horizon_scaling"] = []
+    for h in horizons:
+        c2 = config.merge(cfg, {"sim": {"horizon": h}, "timing": {"onset": [0.0, 0.0, 0.0, 0.0]}})
+        pr = run.make_problem(c2)
+        r = mjx_eval(pr, hp, repeats=1)
+        r["horizon_s"] = h
+        log(f"mjx horizon {h:.2f} s P={hp}: {r['seconds']:.3f} s")
+        res["horizon_scaling"].append(r)
+    log("compile: cold and warm (persistent cache), fresh processes ...")
+    res["compile"] = compile_times(overrides or [], 64)
+    res["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    return res
+
+
+def format_table(res: dict) -> str:
+    lines = [
+        f"swing_mjx benchmark, {res['date']}, {res['machine']['processor']}, {res['machine']['cpus']} cpus, "
+        f"jax {res['versions']['jax']}, mujoco {res['versions']['mujoco']}",
+        f"model nq={res['model']['nq']}, dt={res['model']['dt']} s, horizon {res['model']['horizon_s']} s "
+        f"({res['model']['n_steps']} steps), {res['model']['integrator']}",
+        "",
+        f"{'P':>6} {'MJX swings/s':>14} {'MJX steps/s':>14} {'native swings/s':>16} {'native steps/s':>15} {'ratio':>7}",
+    ]
+    for a, b in zip(res["mjx"], res["native"]):
+        lines.append(
+            f"{a['population']:>6} {a['swings_per_s']:>14.1f} {a['steps_per_s']:>14.0f} {b['swings_per_s']:>16.1f} "
+            f"{b['steps_per_s']:>15.0f} {a['steps_per_s'] / b['steps_per_s']:>7.2f}"
+        )
+    lines.append(f"ratio MJX/native at the largest population: {res['ratio_mjx_over_native']:.2f}")
+    lines.append(f"single-thread C mj_step (no muscle law): {res['native_single_thread_c_step']['steps_per_s']:.0f} steps/s")
+    for h in res["horizon_scaling"]:
+        lines.append(f"horizon {h['horizon_s']:.2f} s, P={h['population']}: {h['seconds']:.3f} s")
+    c = res["compile"]
+    lines.append(
+        f"compile+first run P=64: cold {c['cold']['compile_and_run_s']:.1f} s, warm (persistent cache) "
+        f"{c['warm']['compile_and_run_s']:.1f} s; max RSS {max(c['cold']['max_rss_mb'], res['peak_rss_mb']):.0f} MB"
+    )
+    return "\n".join(lines)

@@ -1,0 +1,49 @@
+"""Gradient polish of the GA's best member (beyond the paper): MJX is differentiable, so the
+fitness of one swing can be climbed with optax's Adam through the whole simulation.
+
+The impact time is found by interpolating the crossing of the ball's plane, so Gx at impact is a
+smooth function of the timing vector between crossings, but the penalties have kinks; we keep the
+best point seen and report whether the polish improved on the GA.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import optax
+
+from .run import Problem
+
+
+def polish(prob: Problem, x0: np.ndarray, steps: int, lr: float, log: Callable[[str], None] = print) -> dict:
+    base = prob.sim.default_params
+    lo, hi = jnp.asarray(prob.lo), jnp.asarray(prob.hi)
+
+    def fitness(x):
+        f, _, _ = prob.evaluate(x[None, :], base)
+        return f[0]
+
+    value_and_grad = jax.jit(jax.value_and_grad(fitness))
+    opt = optax.adam(lr)
+    x = jnp.asarray(x0)
+    state = opt.init(x)
+    f0, _ = value_and_grad(x)
+    best_x, best_f = x, float(f0)
+    history = [best_f]
+    for i in range(steps):
+        f, g = value_and_grad(x)
+        if not np.all(np.isfinite(np.asarray(g))):
+            log(f"polish step {i}: non-finite gradient, stopping")
+            break
+        upd, state = opt.update(-g, state, x)  # ascend
+        x = jnp.clip(optax.apply_updates(x, upd), lo, hi)
+        f_new = float(fitness(x))
+        history.append(f_new)
+        if f_new > best_f:
+            best_x, best_f = x, f_new
+        log(f"polish step {i + 1}/{steps}: fitness {f_new:.3f} (best {best_f:.3f}, GA {float(f0):.3f})")
+    return {"x": np.asarray(best_x), "fitness": best_f, "ga_fitness": float(f0),
+            "improved": best_f > float(f0), "gain": best_f - float(f0), "history": history}

@@ -1,0 +1,65 @@
+"""Golfer CSV: clear one-line errors for malformed files; filtering and polynomial fits."""
+
+import numpy as np
+import pytest
+
+from swing_mjx import kinematics as kin
+
+HEAD = "time (s), torso (deg), arm (deg), club (deg)"
+
+
+def write(tmp_path, body, head=HEAD):
+    p = tmp_path / "g.csv"
+    p.write_text(head + "\n" + body)
+    return p
+
+
+def good_rows(n=150, dt=0.002):
+    t = np.arange(n) * dt
+    return t, np.column_stack([-90 + 600 * t**2, 150 - 900 * t**2, -100 - 1500 * t**2])
+
+
+@pytest.mark.parametrize(
+    "body, head, words",
+    [
+        ("0,1,2,3\n", "t, a, b, c", ["line 1", "header"]),
+        ("0,1,2\n", HEAD, ["line 2", "expected 4 values"]),
+        ("0,1,x,3\n", HEAD, ["line 2", "not a number"]),
+        ("0,1,nan,3\n", HEAD, ["line 2", "non-finite"]),
+        ("0,1,2,3\n" * 5, HEAD, ["at least 20"]),
+        ("".join(f"{t},1,2,3\n" for t in [0, 1, 2, 2] + list(range(3, 30))), HEAD, ["line 5", "time must increase"]),
+    ],
+)
+def test_malformed_files(tmp_path, body, head, words):
+    with pytest.raises(kin.KinematicsError) as e:
+        kin.read_csv(write(tmp_path, body, head))
+    msg = str(e.value)
+    assert "\n" not in msg and "g.csv" in msg
+    for w in words:
+        assert w in msg
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(kin.KinematicsError, match="cannot read"):
+        kin.read_csv(tmp_path / "none.csv")
+
+
+def test_fit_recovers_smooth_curves_through_noise(tmp_path):
+    t, ang = good_rows()
+    rng = np.random.default_rng(0)
+    noisy = ang + rng.normal(0, 0.3, ang.shape)
+    p = tmp_path / "g.csv"
+    kin.write_csv(p, t, noisy, comment="test data")
+    g = kin.load(p, cutoff_hz=12.0, degree=6, start="file")
+    assert np.all(g.r2 > 0.99)
+    for k in range(3):
+        err = np.polyval(g.coef[k], t) - ang[:, k]
+        assert np.sqrt(np.mean(err**2)) < 0.2 and np.abs(err).max() < 0.5
+
+
+def test_downswing_starts_at_first_torso_rotation_toward_target():
+    t = np.arange(200) * 0.002
+    torso = -90 + np.where(t < 0.05, -100 * t, -5 + 2000 * (t - 0.05) ** 2)  # backswing, then through
+    ang = np.column_stack([torso, 150 - 500 * t**2, -100 - 800 * t**2])
+    g = kin.fit(t, ang, 20.0, 6, start="torso")
+    assert 0.04 <= 0.398 - g.t_end <= 0.06
