@@ -79,6 +79,10 @@ def _schema() -> dict[str, dict[str, tuple[Any, str, Any]]]:
         "hub_height": (1.40, "m", _pos),
         "torso_tilt_deg": (30.0, "deg", None),
         "shoulder_axis_tilt_deg": (50.0, "deg", lambda v: 0 < v < 90),
+        # "perpendicular": Sz perpendicular to the arm at the top and the address (its azimuth follows);
+        # "azimuth": Sz at the top has shoulder_axis_azimuth_deg and the arm a fixed angle to it
+        "shoulder_axis_mode": ("perpendicular", "perpendicular/azimuth", lambda v: v in ("perpendicular", "azimuth")),
+        "shoulder_axis_azimuth_deg": (-160.0, "deg from +x toward +y", None),
         "top_arm_elevation_deg": (5.0, "deg", lambda v: -45 <= v <= 60),
         "address_torso_deg": (90.0, "deg", None),
         "address_arm_drop_deg": (53.0, "deg", lambda v: 20 <= v <= 80),

@@ -67,6 +67,24 @@ def _sz_for(a_top: np.ndarray, a_addr_top: np.ndarray) -> np.ndarray:
     return _unit(np.cross(a_top, a_addr_top))
 
 
+def _root(f, lo: float = 100.0, hi: float = 260.0) -> float:
+    """The root of f(azimuth) in [lo, hi] deg closest to 180 (the arm pointing straight back)."""
+    grid = np.arange(lo, hi, 0.5)
+    vals = np.array([f(a) for a in grid])
+    idx = np.where(np.sign(vals[:-1]) != np.sign(vals[1:]))[0]
+    if len(idx) == 0:
+        raise ValueError("geometry: no top-of-backswing arm direction satisfies the shoulder-axis choice")
+    i = idx[np.argmin(np.abs(grid[idx] - 180.0))]
+    a, b = grid[i], grid[i + 1]
+    for _ in range(60):
+        m = 0.5 * (a + b)
+        if np.sign(f(m)) == np.sign(f(a)):
+            a = m
+        else:
+            b = m
+    return 0.5 * (a + b)
+
+
 def derive(g: dict, segments: dict, q_top_shoulder_deg: float) -> Geometry:
     """Solve the open geometry from the config's [geometry] choices (see module docstring)."""
     tilt = np.deg2rad(g["torso_tilt_deg"])
@@ -82,32 +100,30 @@ def derive(g: dict, segments: dict, q_top_shoulder_deg: float) -> Geometry:
     r_addr = rot(tz, np.deg2rad(g["address_torso_deg"]))
     a_addr_top = r_addr.T @ a_addr  # address arm direction seen in the torso frame at Q_Torso = 0
 
-    # Find the top-of-backswing arm azimuth (at the given elevation) that puts Sz at the paper's tilt.
-    want = np.deg2rad(g["shoulder_axis_tilt_deg"])
     elev = g["top_arm_elevation_deg"]
+    want = np.deg2rad(g["shoulder_axis_tilt_deg"])
+    if g["shoulder_axis_mode"] == "perpendicular":
+        # Sz perpendicular to the arm at the top and at the address: find the top-of-backswing arm
+        # azimuth (at the given elevation) that puts Sz at the paper's tilt
+        def err(az_deg: float) -> float:
+            s = _sz_for(_dir(elev, az_deg), a_addr_top)
+            return float(np.arccos(np.clip(s[2], -1, 1)) - want)
 
-    def tilt_err(az_deg: float) -> float:
-        s = _sz_for(_dir(elev, az_deg), a_addr_top)
-        return float(np.arccos(np.clip(s[2], -1, 1)) - want)
-
-    grid = np.arange(100.0, 260.0, 0.5)
-    errs = np.array([tilt_err(a) for a in grid])
-    idx = np.where(np.sign(errs[:-1]) != np.sign(errs[1:]))[0]
-    if len(idx) == 0:
-        raise ValueError("geometry: no top-of-backswing arm direction gives the requested Sz tilt")
-    # the crossing closest to pointing straight back (-x)
-    i = idx[np.argmin(np.abs(grid[idx] - 180.0))]
-    lo, hi = grid[i], grid[i + 1]
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        if np.sign(tilt_err(mid)) == np.sign(tilt_err(lo)):
-            lo = mid
-        else:
-            hi = mid
-    az_top = 0.5 * (lo + hi)
-    a_top = _dir(elev, az_top)
-    sz = _sz_for(a_top, a_addr_top)
-    sweep = float(np.arccos(np.clip(a_top @ a_addr_top, -1, 1)))
+        az_top = _root(err)
+        a_top = _dir(elev, az_top)
+        sz = _sz_for(a_top, a_addr_top)
+    else:
+        # Sz given (tilt and azimuth at the top); the arm keeps the angle to Sz it has at the address
+        sz = _dir(90.0 - g["shoulder_axis_tilt_deg"], g["shoulder_axis_azimuth_deg"])
+        cone = float(np.arccos(np.clip(a_addr_top @ sz, -1, 1)))
+        az_top = _root(lambda az: float(np.arccos(np.clip(_dir(elev, az) @ sz, -1, 1)) - cone))
+        a_top = _dir(elev, az_top)
+    # the shoulder's downswing rotation about Sz, from the top arm to the address arm
+    p_top = a_top - (a_top @ sz) * sz
+    p_addr = a_addr_top - (a_addr_top @ sz) * sz
+    sweep = float(np.arctan2(np.cross(p_top, p_addr) @ sz, p_top @ p_addr))
+    if sweep < 0:  # keep the downswing positive: the same axis line, the other direction
+        sz, sweep = -sz, -sweep
     q_s_top = np.deg2rad(q_top_shoulder_deg)
     arm0 = rot(sz, -q_s_top) @ a_top  # arm direction at Q_Shoulder = 0
     q_s_addr = q_s_top + sweep

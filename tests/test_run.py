@@ -1,0 +1,72 @@
+"""Optimisation runs end to end on a tiny problem: determinism, resume, files; the simulate CLI."""
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from swing_mjx import cli, config, run
+
+TINY = [
+    "sim.horizon=0.3", "sim.dt=0.0005", "optimiser.population=8", "optimiser.generations=4",
+    "optimiser.checkpoint_every=2",
+]
+
+
+@pytest.fixture(scope="module")
+def tiny():
+    cfg = config.load("configs/quick.toml", TINY)
+    prob = run.make_problem(cfg)
+    return cfg, prob, run.make_steps(cfg, prob)
+
+
+def test_same_seed_same_result_and_resume_equals_uninterrupted(tiny, tmp_path):
+    cfg, prob, steps = tiny
+    a = run.optimise(cfg, tmp_path / "a", prob=prob, step_fns=steps, log=lambda s: None)
+    b = run.optimise(cfg, tmp_path / "b", prob=prob, step_fns=steps, log=lambda s: None)
+    assert np.array_equal(a["best_x"], b["best_x"]) and a["best_f"] == b["best_f"]
+    # "kill" a run after generation 2 (its last checkpoint), then resume it
+    run.optimise(cfg, tmp_path / "c", prob=prob, step_fns=steps, log=lambda s: None, stop_after=2)
+    c = run.optimise(cfg, tmp_path / "c", resume=True, prob=prob, step_fns=steps, log=lambda s: None)
+    assert np.array_equal(a["best_x"], c["best_x"]) and a["best_f"] == c["best_f"]
+    assert np.array_equal(np.asarray(a["state"].pop), np.asarray(c["state"].pop))
+    assert np.array_equal(a["history"][:, :6], c["history"][:, :6])
+    best = a["history"][:, 1]
+    assert np.all(np.diff(best) >= 0)
+
+
+def test_optimise_cli_writes_run_directory(tmp_path, capsys):
+    out = tmp_path / "run"
+    args = ["optimise", "configs/quick.toml", "--out", str(out)] + sum([["--set", s] for s in TINY], [])
+    assert cli.main(args) == 0
+    for name in ("config.toml", "history.csv", "best.json", "trajectory.npz", "checkpoint.npz",
+                 "fig7_angles_velocity_torques.png", "fig8_swing_plane.png", "fig9_shaft_deflection.png",
+                 "strobe.png", "convergence.png"):
+        assert (out / name).exists(), name
+    rows = list(csv.DictReader(open(out / "history.csv")))
+    assert [int(r["generation"]) for r in rows] == [0, 1, 2, 3, 4]
+    best = [float(r["best"]) for r in rows]
+    assert all(b2 >= b1 for b1, b2 in zip(best, best[1:]))
+    assert config.load(out / "config.toml") == config.load("configs/quick.toml", TINY)
+    res = json.loads((out / "best.json").read_text())
+    assert set(res["variables"]) >= {"onset_torso", "duration_wrist"}
+    assert str(out) in capsys.readouterr().out
+
+
+def test_simulate_cli_json_and_out(tmp_path, capsys):
+    out = tmp_path / "sim"
+    assert cli.main(["simulate", "configs/paper.toml", "--json", "--out", str(out)]) == 0
+    r = json.loads(capsys.readouterr().out)
+    for k in ("impact_time_s", "clubhead_velocity_mps", "peak_torque_nm", "shaft_deflection_cm",
+              "swing_plane_deg", "face_angle_deg", "dynamic_loft_deg"):
+        assert k in r
+    assert r["impact"] and 0.1 < r["impact_time_s"] < 0.4
+    vx, vy, vz = r["clubhead_velocity_mps"]
+    assert 20 < vx < 60  # tens of m/s, toward the target
+    assert set(r["peak_torque_nm"]) == {"torso", "shoulder", "arm", "wrist"}
+    assert set(r["shaft_deflection_cm"]) == {"toe_max", "toe_at_impact", "lead_lag_min", "lead_at_impact"}
+    for name in ("config.toml", "summary.json", "trajectory.npz", "strobe.png", "fig9_shaft_deflection.png"):
+        assert (out / name).exists(), name
+    z = np.load(out / "trajectory.npz")
+    assert z["samples"].shape[1] == len(z["columns"])
