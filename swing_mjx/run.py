@@ -190,6 +190,8 @@ def optimise(
     base_key = jax.random.PRNGKey(int(opt["seed"]))
 
     ckpt = out / "checkpoint.npz" if out is not None else None
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
     hist: list[list[float]] = []
     state = None
     if resume and ckpt is not None and ckpt.exists():
