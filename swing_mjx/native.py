@@ -87,6 +87,9 @@ def population_rollout(
     mujoco.mj_getState(m, d, state0, spec)
     state = np.tile(state0, (p_size, 1))
     nq = m.nq
+    models = [m] * p_size
+    out = np.zeros((p_size, 1, state.shape[1]))
+    sens = np.zeros((p_size, 1, 0))
     # full-physics state layout: time, qpos, qvel, act, ...
     with rollout.Rollout(nthread=threads) as r:
         for _ in range(n_steps):
@@ -94,6 +97,7 @@ def population_rollout(
             q = state[:, 1 : 1 + 4] + WRIST_OFFSET
             qd = state[:, 1 + nq : 1 + nq + 4]
             _, ctrl = law(t, q, qd, timings)
-            st, _ = r.rollout(m, datas, state, ctrl[:, None, :], nstep=1, skip_checks=True)
-            state = st[:, 0, :]
+            r.rollout(models, datas, state, np.ascontiguousarray(ctrl[:, None, :]), nstep=1,
+                      skip_checks=True, state=out, sensordata=sens)
+            state = out[:, 0, :].copy()
     return state
