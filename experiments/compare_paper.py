@@ -31,9 +31,15 @@ def main(path: str) -> None:
     print("|---|---|---|")
     for label, paper, get in PAPER:
         val = get(r)
-        print(f"| {label} | {paper} | {val:.2f} |" if isinstance(val, float) else f"| {label} | {paper} | {val} |")
+        print(
+            f"| {label} | {paper} | {val:.2f} |"
+            if isinstance(val, float)
+            else f"| {label} | {paper} | {val} |"
+        )
     ons = ", ".join(f"{j} {v['onset_' + j]:.3f}" for j in ("torso", "shoulder", "wrist", "arm"))
-    offs = ", ".join(f"{j} {v['onset_' + j] + v['duration_' + j]:.3f}" for j in ("torso", "shoulder", "wrist", "arm"))
+    offs = ", ".join(
+        f"{j} {v['onset_' + j] + v['duration_' + j]:.3f}" for j in ("torso", "shoulder", "wrist", "arm")
+    )
     print(f"| onsets (s) | torso 0, shoulder 0.07, wrist 0.16, arm 0.17 | {ons} |")
     print(f"| switch-offs (s) | torso, shoulder, arm on to impact; wrist short | {offs} |")
 

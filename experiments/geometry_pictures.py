@@ -22,16 +22,24 @@ def main() -> None:
     cfg = config.load(path, sets)
     b = model.build(cfg)
     m, d, c = b.mj, mujoco.MjData(b.mj), outcomes.consts_from(b)
-    poses = {"top (0, 20, 0, 70)": np.deg2rad(cfg["initial"]["q_deg"]),
-             f"address (90, {np.rad2deg(b.address_q[1]):.0f}, 90, 180)": b.address_q}
+    poses = {
+        "top (0, 20, 0, 70)": np.deg2rad(cfg["initial"]["q_deg"]),
+        f"address (90, {np.rad2deg(b.address_q[1]):.0f}, 90, 180)": b.address_q,
+    }
     fig, axs = plt.subplots(1, 3, figsize=(15, 5.5))
-    views = [(0, 2, "face on (x right, z up)"), (1, 2, "down the line (y right, z up)"), (0, 1, "from above (x, y)")]
+    views = [
+        (0, 2, "face on (x right, z up)"),
+        (1, 2, "down the line (y right, z up)"),
+        (0, 1, "from above (x, y)"),
+    ]
     for (name, q), col in zip(poses.items(), ("tab:blue", "tab:red")):
         d.qpos[:] = model.paper_q_to_qpos(q, m.nq)
         mujoco.mj_forward(m, d)
         p = outcomes.skeleton(d.xpos, d.xmat, c)
         s = dict(zip(outcomes.FIELDS, outcomes.sample(d.xpos, d.xmat, d.cvel, d.subtree_com, c, xp=np)))
-        print(f"{name}: clubhead {np.round(p[7], 3)}, wrist {np.round(p[3], 3)}, swing plane {s['plane']:.1f} deg")
+        print(
+            f"{name}: clubhead {np.round(p[7], 3)}, wrist {np.round(p[3], 3)}, swing plane {s['plane']:.1f} deg"
+        )
         for ax, (i, j, title) in zip(axs, views):
             ax.plot(p[:3, i], p[:3, j], "-o", color="0.3", lw=3)
             ax.plot(p[2:4, i], p[2:4, j], "-o", color=col, lw=3, label=name if ax is axs[0] else None)
@@ -45,7 +53,9 @@ def main() -> None:
         ax.set_aspect("equal")
         ax.grid(alpha=0.3)
     axs[0].legend(fontsize=8, loc="lower left")
-    fig.suptitle("Model poses: torso (grey), lead arm (colour), club (thin), clubhead and toe (black), ball (orange), Tz (dotted)")
+    fig.suptitle(
+        "Model poses: torso (grey), lead arm (colour), club (thin), clubhead and toe (black), ball (orange), Tz (dotted)"
+    )
     fig.tight_layout()
     fig.savefig("docs/poses.png", dpi=80)
 

@@ -31,8 +31,12 @@ def main(out: str = "configs/golfer_example.csv") -> None:
     b = model.build(cfg)
     sim = simulate.make(b, cfg)
     x = jnp.asarray(TRUE["onset"] + TRUE["duration"])
-    p = simulate.Params(jnp.asarray(TRUE["tm_scale"]), jnp.asarray(TRUE["omega_scale"]),
-                        sim.default_params.stiffness, sim.default_params.damping)
+    p = simulate.Params(
+        jnp.asarray(TRUE["tm_scale"]),
+        jnp.asarray(TRUE["omega_scale"]),
+        sim.default_params.stiffness,
+        sim.default_params.damping,
+    )
     s = sim.summary(x, p, simulate.Ref.none())
     assert bool(s.impact), "the true controls must reach impact"
     t_imp = float(s.at_impact[simulate.COL["t"]])

@@ -23,7 +23,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from typing import Callable
+from collections.abc import Callable
 
 import jax
 import jax.numpy as jnp
@@ -59,17 +59,30 @@ def mjx_eval(prob: run.Problem, pop: int, repeats: int = 2) -> dict:
     first = time.perf_counter() - t0
     sec = _time(lambda: jax.block_until_ready(f(x, base)), repeats)
     steps = prob.sim.n_steps
-    return {"population": pop, "seconds": sec, "first_call_s": first, "swings_per_s": pop / sec,
-            "steps_per_s": pop * steps / sec, "devices": len(jax.devices()) if shard is not None else 1}
+    return {
+        "population": pop,
+        "seconds": sec,
+        "first_call_s": first,
+        "swings_per_s": pop / sec,
+        "steps_per_s": pop * steps / sec,
+        "devices": len(jax.devices()) if shard is not None else 1,
+    }
 
 
-def native_eval(built: model.Built, cfg: dict, prob: run.Problem, pop: int, n_steps: int, repeats: int = 1) -> dict:
+def native_eval(
+    built: model.Built, cfg: dict, prob: run.Problem, pop: int, n_steps: int, repeats: int = 1
+) -> dict:
     x = np.asarray(_pop(jax.random.PRNGKey(pop), prob, pop))[:, :8]
     threads = os.cpu_count() or 1
     native.population_rollout(built, cfg, x[: min(pop, 8)], 5, threads)  # warm the pool
     sec = _time(lambda: native.population_rollout(built, cfg, x, n_steps, threads), repeats)
-    return {"population": pop, "seconds": sec, "swings_per_s": pop / sec, "steps_per_s": pop * n_steps / sec,
-            "threads": threads}
+    return {
+        "population": pop,
+        "seconds": sec,
+        "swings_per_s": pop / sec,
+        "steps_per_s": pop * n_steps / sec,
+        "threads": threads,
+    }
 
 
 def native_single(built: model.Built, n_steps: int) -> dict:
@@ -110,35 +123,57 @@ def compile_times(overrides: list[str], pop: int) -> dict:
         for name in ("cold", "warm"):
             out = subprocess.run(
                 [sys.executable, "-c", _COMPILE_SNIPPET, cache, json.dumps(overrides), str(pop)],
-                capture_output=True, text=True, check=True,
+                capture_output=True,
+                text=True,
+                check=True,
             )
             res[name] = json.loads(out.stdout.strip().splitlines()[-1])
     return res
 
 
-def run_bench(cfg: dict, quick: bool = False, log: Callable[[str], None] = print, overrides: list[str] | None = None) -> dict:
+def run_bench(
+    cfg: dict, quick: bool = False, log: Callable[[str], None] = print, overrides: list[str] | None = None
+) -> dict:
     pops = [64, 256, 1024] if quick else [64, 256, 1024, 4096]
     horizons = [0.1, 0.2, 0.4] if not quick else [0.1, 0.4]
     built = model.build(cfg)
     prob = run.make_problem(cfg, simulate.make(built, cfg))
     n_steps = prob.sim.n_steps
     res: dict = {
-        "machine": {"platform": platform.platform(), "processor": platform.processor() or platform.machine(),
-                    "cpus": os.cpu_count(), "jax_devices": [str(d) for d in jax.devices()]},
-        "versions": {"jax": jax.__version__, "jaxlib": jax.lib.__version__ if hasattr(jax.lib, "__version__") else "",
-                     "mujoco": mujoco.__version__, "python": platform.python_version()},
+        "machine": {
+            "platform": platform.platform(),
+            "processor": platform.processor() or platform.machine(),
+            "cpus": os.cpu_count(),
+            "jax_devices": [str(d) for d in jax.devices()],
+        },
+        "versions": {
+            "jax": jax.__version__,
+            "jaxlib": jax.lib.__version__ if hasattr(jax.lib, "__version__") else "",
+            "mujoco": mujoco.__version__,
+            "python": platform.python_version(),
+        },
         "date": time.strftime("%Y-%m-%d"),
-        "model": {"nq": built.mj.nq, "dt": prob.sim.dt, "horizon_s": cfg["sim"]["horizon"], "n_steps": n_steps,
-                  "integrator": cfg["sim"]["integrator"]},
-        "mjx": [], "native": [],
+        "model": {
+            "nq": built.mj.nq,
+            "dt": prob.sim.dt,
+            "horizon_s": cfg["sim"]["horizon"],
+            "n_steps": n_steps,
+            "integrator": cfg["sim"]["integrator"],
+        },
+        "mjx": [],
+        "native": [],
     }
     for p in pops:
         r = mjx_eval(prob, p)
-        log(f"mjx     P={p:5d}: {r['seconds']:.3f} s  {r['swings_per_s']:9.1f} swings/s  {r['steps_per_s']:12.0f} steps/s")
+        log(
+            f"mjx     P={p:5d}: {r['seconds']:.3f} s  {r['swings_per_s']:9.1f} swings/s  {r['steps_per_s']:12.0f} steps/s"
+        )
         res["mjx"].append(r)
         nat_steps = n_steps if (not quick or p <= 256) else n_steps
         r = native_eval(built, cfg, prob, p, nat_steps)
-        log(f"native  P={p:5d}: {r['seconds']:.3f} s  {r['swings_per_s']:9.1f} swings/s  {r['steps_per_s']:12.0f} steps/s")
+        log(
+            f"native  P={p:5d}: {r['seconds']:.3f} s  {r['swings_per_s']:9.1f} swings/s  {r['steps_per_s']:12.0f} steps/s"
+        )
         res["native"].append(r)
     res["native_single_thread_c_step"] = native_single(built, 20000)
     big_m, big_n = res["mjx"][-1], res["native"][-1]
@@ -176,7 +211,9 @@ def format_table(res: dict) -> str:
             f"{b['steps_per_s']:>15.0f} {a['steps_per_s'] / b['steps_per_s']:>7.2f}"
         )
     lines.append(f"ratio MJX/native at the largest population: {res['ratio_mjx_over_native']:.2f}")
-    lines.append(f"single-thread C mj_step (no muscle law): {res['native_single_thread_c_step']['steps_per_s']:.0f} steps/s")
+    lines.append(
+        f"single-thread C mj_step (no muscle law): {res['native_single_thread_c_step']['steps_per_s']:.0f} steps/s"
+    )
     for h in res["horizon_scaling"]:
         lines.append(f"horizon {h['horizon_s']:.2f} s, P={h['population']}: {h['seconds']:.3f} s")
     c = res["compile"]

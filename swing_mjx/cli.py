@@ -27,15 +27,22 @@ def _parser() -> argparse.ArgumentParser:
 
     def common(p: argparse.ArgumentParser) -> None:
         p.add_argument("config", help="TOML config file")
-        p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                       help="override a config value, e.g. --set sim.dt=0.0002 (repeatable)")
+        p.add_argument(
+            "--set",
+            action="append",
+            default=[],
+            metavar="KEY=VALUE",
+            help="override a config value, e.g. --set sim.dt=0.0002 (repeatable)",
+        )
         p.add_argument("--out", type=Path, help="directory for results")
 
     p = sub.add_parser("simulate", help="simulate one swing with the config's timings")
     common(p)
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     for name in ("optimise", "validate"):
-        p = sub.add_parser(name, help=f"{'maximise clubhead speed' if name == 'optimise' else 'fit a golfer'} with the GA")
+        p = sub.add_parser(
+            name, help=f"{'maximise clubhead speed' if name == 'optimise' else 'fit a golfer'} with the GA"
+        )
         common(p)
         p.add_argument("--resume", action="store_true", help="continue from the checkpoint in --out")
         p.add_argument("--json", action="store_true", help="print the best swing's report as JSON")
@@ -61,10 +68,15 @@ def main(argv: list[str] | None = None) -> int:
             cfg = config.merge(cfg, {"optimiser": {"objective": "validate"}})
         if args.cmd in ("optimise", "validate") and cfg["optimiser"]["objective"] == "validate":
             if not cfg["golfer"]["csv"]:
-                raise config.ConfigError("config key 'golfer.csv': the validation run needs a golfer file (got '')")
+                raise config.ConfigError(
+                    "config key 'golfer.csv': the validation run needs a golfer file (got '')"
+                )
             kinematics.load(
-            cfg["golfer"]["csv"], cfg["golfer"]["cutoff_hz"], cfg["golfer"]["poly_degree"], cfg["golfer"]["start"]
-        )
+                cfg["golfer"]["csv"],
+                cfg["golfer"]["cutoff_hz"],
+                cfg["golfer"]["poly_degree"],
+                cfg["golfer"]["start"],
+            )
         if args.out is not None and args.out.exists() and not args.out.is_dir():
             raise config.ConfigError(f"--out '{args.out}': exists and is not a directory")
     except (config.ConfigError, kinematics.KinematicsError) as e:

@@ -48,8 +48,13 @@ def write_swing(out: Path, prob: run.Problem, x: np.ndarray, rep: dict, name: st
     n = len(rows) if t_imp is None else int(np.searchsorted(rows[:, 0], t_imp)) + 1
     pts = skeleton_points(prob.sim.built, qpos[:n])
     np.savez_compressed(
-        out / f"{name}trajectory.npz", columns=np.array(sim_mod.COLUMNS), samples=rows, qpos=qpos,
-        skeleton=pts, ball=prob.sim.built.ball, impact_time_s=np.nan if t_imp is None else t_imp,
+        out / f"{name}trajectory.npz",
+        columns=np.array(sim_mod.COLUMNS),
+        samples=rows,
+        qpos=qpos,
+        skeleton=pts,
+        ball=prob.sim.built.ball,
+        impact_time_s=np.nan if t_imp is None else t_imp,
     )
     paths = plots.swing_figures(rows, out, t_imp)
     paths.append(plots.strobe(pts, rows[:n, 0], prob.sim.built.ball, out))
@@ -73,7 +78,6 @@ def simulate(cfg: dict, out: Path | None, as_json: bool) -> int:
     return 0
 
 
-
 def optimise(cfg: dict, out: Path | None, resume: bool, as_json: bool) -> int:
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
@@ -89,7 +93,9 @@ def optimise(cfg: dict, out: Path | None, resume: bool, as_json: bool) -> int:
     if cfg["optimiser"]["polish_steps"] > 0:
         from . import polish as pol
 
-        polish = pol.polish(prob, best, int(cfg["optimiser"]["polish_steps"]), cfg["optimiser"]["polish_lr"], log=_log)
+        polish = pol.polish(
+            prob, best, int(cfg["optimiser"]["polish_steps"]), cfg["optimiser"]["polish_lr"], log=_log
+        )
         if polish["improved"]:
             best = polish["x"]
     _, rep, _ = run.evaluate_member(prob, best)
@@ -117,7 +123,9 @@ def optimise(cfg: dict, out: Path | None, resume: bool, as_json: bool) -> int:
         plots.convergence(res["history"], out)
         if prob.golfer is not None:
             plots.golfer_fit(prob, best, out)
-        print(f"results in {out}/: best.json, history.csv, trajectory.npz, figures (fig6-9, strobe, convergence)")
+        print(
+            f"results in {out}/: best.json, history.csv, trajectory.npz, figures (fig6-9, strobe, convergence)"
+        )
     return 0
 
 

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import copy
 import math
-import tomllib
 from pathlib import Path
 from typing import Any
+
+import tomllib
 
 JOINTS = ("torso", "shoulder", "arm", "wrist")
 SEGMENTS = ("torso", "arm", "club_proximal", "club_mid1", "club_mid2", "club_distal")
@@ -81,7 +82,11 @@ def _schema() -> dict[str, dict[str, tuple[Any, str, Any]]]:
         "shoulder_axis_tilt_deg": (50.0, "deg", lambda v: 0 < v < 90),
         # "perpendicular": Sz perpendicular to the arm at the top and the address (its azimuth follows);
         # "azimuth": Sz at the top has shoulder_axis_azimuth_deg and the arm a fixed angle to it
-        "shoulder_axis_mode": ("perpendicular", "perpendicular/azimuth", lambda v: v in ("perpendicular", "azimuth")),
+        "shoulder_axis_mode": (
+            "perpendicular",
+            "perpendicular/azimuth",
+            lambda v: v in ("perpendicular", "azimuth"),
+        ),
         "shoulder_axis_azimuth_deg": (-160.0, "deg from +x toward +y", None),
         "top_arm_elevation_deg": (5.0, "deg", lambda v: -45 <= v <= 60),
         "address_torso_deg": (90.0, "deg", None),

@@ -64,9 +64,7 @@ class Built:
 
 def mjcf(cfg: dict, g: geometry.Geometry, rigid: bool) -> str:
     seg = config.segments(cfg)
-    torso_rot = np.column_stack(
-        [[1.0, 0.0, 0.0], np.cross(g.tz, [1.0, 0.0, 0.0]), g.tz]
-    )  # z along Tz
+    torso_rot = np.column_stack([[1.0, 0.0, 0.0], np.cross(g.tz, [1.0, 0.0, 0.0]), g.tz])  # z along Tz
     x_arm = g.sz - np.dot(g.sz, g.arm_dir) * g.arm_dir
     x_arm /= np.linalg.norm(x_arm)
     arm_rot = np.column_stack([x_arm, np.cross(g.arm_dir, x_arm), g.arm_dir])
@@ -89,8 +87,7 @@ def mjcf(cfg: dict, g: geometry.Geometry, rigid: bool) -> str:
         if rigid:
             return ""
         return (
-            f'<joint name="s{i}x" type="hinge" axis="1 0 0"/>'
-            f'<joint name="s{i}y" type="hinge" axis="0 1 0"/>'
+            f'<joint name="s{i}x" type="hinge" axis="1 0 0"/><joint name="s{i}y" type="hinge" axis="0 1 0"/>'
         )
 
     def nested(i: int) -> str:
@@ -165,9 +162,7 @@ def build(cfg: dict) -> Built:
             m.dof_damping[m.jnt_dofadr[j]] = c[i]
     seg = config.segments(cfg)
     head_depth = seg["club_distal"]["cm"][2]
-    address_q = np.deg2rad(
-        [cfg["geometry"]["address_torso_deg"], g.address_q_shoulder_deg, 90.0, 180.0]
-    )
+    address_q = np.deg2rad([cfg["geometry"]["address_torso_deg"], g.address_q_shoulder_deg, 90.0, 180.0])
     d = mujoco.MjData(m)
     d.qpos[:] = paper_q_to_qpos(address_q, m.nq)
     mujoco.mj_kinematics(m, d)

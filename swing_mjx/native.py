@@ -97,7 +97,15 @@ def population_rollout(
             q = state[:, 1 : 1 + 4] + WRIST_OFFSET
             qd = state[:, 1 + nq : 1 + nq + 4]
             _, ctrl = law(t, q, qd, timings)
-            r.rollout(models, datas, state, np.ascontiguousarray(ctrl[:, None, :]), nstep=1,
-                      skip_checks=True, state=out, sensordata=sens)
+            r.rollout(
+                models,
+                datas,
+                state,
+                np.ascontiguousarray(ctrl[:, None, :]),
+                nstep=1,
+                skip_checks=True,
+                state=out,
+                sensordata=sens,
+            )
             state = out[:, 0, :].copy()
     return state

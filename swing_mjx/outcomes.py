@@ -19,15 +19,26 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import jax
 import jax.numpy as jnp
 import numpy as np
 
 # fields of the per-instant sample vector, in order
 FIELDS = (
-    "rc_x", "rc_y", "rc_z", "v_x", "v_y", "v_z",
-    "toe", "lead", "plane", "face", "loft",
-    "ang_torso", "ang_arm", "ang_club", "chest_gap",
+    "rc_x",
+    "rc_y",
+    "rc_z",
+    "v_x",
+    "v_y",
+    "v_z",
+    "toe",
+    "lead",
+    "plane",
+    "face",
+    "loft",
+    "ang_torso",
+    "ang_arm",
+    "ang_club",
+    "chest_gap",
 )
 IDX = {k: i for i, k in enumerate(FIELDS)}
 
@@ -94,8 +105,23 @@ def sample(xpos, xmat, cvel, subtree_com, c: Consts, xp=jnp):
     chest = xp.cross(ls - rs, c.tz)  # the chest's forward normal (Tz is fixed in G)
     gap = (wrist - hub) @ (chest / xp.sqrt(chest @ chest))
     return xp.stack(
-        [rc[0], rc[1], rc[2], v[0], v[1], v[2], toe, lead, plane, face, loft,
-         ang(rs, ls), ang(ls, wrist), ang(wrist, hosel), gap]
+        [
+            rc[0],
+            rc[1],
+            rc[2],
+            v[0],
+            v[1],
+            v[2],
+            toe,
+            lead,
+            plane,
+            face,
+            loft,
+            ang(rs, ls),
+            ang(ls, wrist),
+            ang(wrist, hosel),
+            gap,
+        ]
     )
 
 

@@ -82,7 +82,9 @@ def swing_figures(rows: np.ndarray, out: Path, t_impact: float | None, title: st
 def strobe(points: np.ndarray, times: np.ndarray, ball: np.ndarray, out: Path, every: float = 0.02) -> Path:
     """Stick figures (points (T, 10, 3) from outcomes.skeleton) down the line and face on."""
     fig, axs = plt.subplots(1, 2, figsize=(12, 6))
-    pick = np.unique(np.searchsorted(times, np.arange(times[0], times[-1] + 1e-9, every)).clip(0, len(times) - 1))
+    pick = np.unique(
+        np.searchsorted(times, np.arange(times[0], times[-1] + 1e-9, every)).clip(0, len(times) - 1)
+    )
     pick = np.append(pick, len(times) - 1)
     cmap = plt.get_cmap("viridis")
     views = ((1, 2, "down the line (looking toward the target, +Gx into the page)", -1), (0, 2, "face on", 1))
@@ -148,7 +150,11 @@ def sweep_figures(table: list, cols: tuple, curves: dict, out: Path) -> list[Pat
     for kind, mk in (("optimised", "o-"), ("fixed", "s--")):
         rs = [r for r in table if r[ci["run"]] == kind and np.isfinite(r[ci["cpm"]])]
         cpm = [r[ci["cpm"]] for r in rs]
-        for ax, key, lab in zip(axs, ("gx", "loft_deg", "face_deg"), ("Gx at impact (m/s)", "dynamic loft (deg)", "face angle (deg, open +)")):
+        for ax, key, lab in zip(
+            axs,
+            ("gx", "loft_deg", "face_deg"),
+            ("Gx at impact (m/s)", "dynamic loft (deg)", "face angle (deg, open +)"),
+        ):
             ax.plot(cpm, [np.nan if r[ci[key]] is None else r[ci[key]] for r in rs], mk, label=kind)
             ax.set_xlabel("shaft frequency (cpm)")
             ax.set_ylabel(lab)
@@ -172,7 +178,9 @@ def golfer_fit(prob, x: np.ndarray, out: Path) -> Path:
         model = fit + (np.mod(r[:, COL[key]] - fit + 180.0, 360.0) - 180.0)
         line = ax.plot(r[:, COL["t"]], model, label=f"model {lab}")[0]
         ax.plot(g.t, g.raw[:, k], ".", ms=2, color=line.get_color(), alpha=0.4, label=f"golfer {lab} (raw)")
-        ax.plot(g.t, np.polyval(g.coef[k], g.t), "--", color=line.get_color(), lw=1, label=f"fit R2={g.r2[k]:.4f}")
+        ax.plot(
+            g.t, np.polyval(g.coef[k], g.t), "--", color=line.get_color(), lw=1, label=f"fit R2={g.r2[k]:.4f}"
+        )
     ax.set_xlabel("downswing time (s)")
     ax.set_ylabel("2D angle from image right (deg)")
     ax.legend(fontsize=7, ncol=2)

@@ -8,7 +8,7 @@ best point seen and report whether the polish improved on the GA.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import jax
 import jax.numpy as jnp
@@ -45,5 +45,11 @@ def polish(prob: Problem, x0: np.ndarray, steps: int, lr: float, log: Callable[[
         if f_new > best_f:
             best_x, best_f = x, f_new
         log(f"polish step {i + 1}/{steps}: fitness {f_new:.3f} (best {best_f:.3f}, GA {float(f0):.3f})")
-    return {"x": np.asarray(best_x), "fitness": best_f, "ga_fitness": float(f0),
-            "improved": best_f > float(f0), "gain": best_f - float(f0), "history": history}
+    return {
+        "x": np.asarray(best_x),
+        "fitness": best_f,
+        "ga_fitness": float(f0),
+        "improved": best_f > float(f0),
+        "gain": best_f - float(f0),
+        "history": history,
+    }

@@ -15,9 +15,9 @@ import json
 import os
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import jax
 import jax.numpy as jnp
@@ -59,9 +59,14 @@ def make_problem(cfg: dict, sim: simulate.Simulator | None = None) -> Problem:
     ref = simulate.Ref.none(cfg["golfer"]["poly_degree"])
     if objective == "validate":
         if not cfg["golfer"]["csv"]:
-            raise config.ConfigError("config key 'golfer.csv': the validation run needs a golfer file (got '')")
+            raise config.ConfigError(
+                "config key 'golfer.csv': the validation run needs a golfer file (got '')"
+            )
         golfer = kinematics.load(
-            cfg["golfer"]["csv"], cfg["golfer"]["cutoff_hz"], cfg["golfer"]["poly_degree"], cfg["golfer"]["start"]
+            cfg["golfer"]["csv"],
+            cfg["golfer"]["cutoff_hz"],
+            cfg["golfer"]["poly_degree"],
+            cfg["golfer"]["start"],
         )
         ref = simulate.Ref(coef=jnp.asarray(golfer.coef), t_end=jnp.asarray(golfer.t_end))
     ball = jnp.asarray(sim.built.ball)
@@ -72,7 +77,9 @@ def make_problem(cfg: dict, sim: simulate.Simulator | None = None) -> Problem:
         lead = x.shape[:-1]
         p = jax.tree_util.tree_map(lambda a: jnp.broadcast_to(a, lead + jnp.shape(a)), base)
         if objective == "validate":
-            p = simulate.Params(tm_scale=x[..., 8], omega_scale=x[..., 9], stiffness=p.stiffness, damping=p.damping)
+            p = simulate.Params(
+                tm_scale=x[..., 8], omega_scale=x[..., 9], stiffness=p.stiffness, damping=p.damping
+            )
         return x[..., :8], p
 
     def fitness(s: simulate.Summary):
@@ -90,20 +97,29 @@ def make_problem(cfg: dict, sim: simulate.Simulator | None = None) -> Problem:
         return jax.vmap(fitness)(s)
 
     return Problem(
-        cfg=cfg, sim=sim, names=names, lo=np.asarray(lo), hi=np.asarray(hi), ref=ref, golfer=golfer,
-        evaluate=evaluate, member=member,
+        cfg=cfg,
+        sim=sim,
+        names=names,
+        lo=np.asarray(lo),
+        hi=np.asarray(hi),
+        ref=ref,
+        golfer=golfer,
+        evaluate=evaluate,
+        member=member,
     )
 
 
 def ga_params(cfg: dict, prob: Problem) -> optimiser.GAParams:
     opt = cfg["optimiser"]
     return optimiser.GAParams(
-        lo=jnp.asarray(prob.lo), hi=jnp.asarray(prob.hi),
+        lo=jnp.asarray(prob.lo),
+        hi=jnp.asarray(prob.hi),
         crossover_rate=jnp.asarray(opt["crossover_rate"]),
         mutation_rate=jnp.asarray(opt["mutation_rate"]),
         mutation_decay=jnp.asarray(opt["mutation_decay"]),
         generations=jnp.asarray(float(opt["generations"])),
-        elite=int(opt["elite"]), tournament=int(opt["tournament"]),
+        elite=int(opt["elite"]),
+        tournament=int(opt["tournament"]),
     )
 
 
@@ -155,8 +171,13 @@ def _save_checkpoint(path: Path, state: optimiser.GAState, hist: list[list[float
     def w(tmp: Path) -> None:
         with open(tmp, "wb") as f:
             np.savez(
-                f, pop=np.asarray(state.pop), fit=np.asarray(state.fit), best_x=np.asarray(state.best_x),
-                best_f=np.asarray(state.best_f), gen=np.asarray(state.gen), hist=np.asarray(hist, float),
+                f,
+                pop=np.asarray(state.pop),
+                fit=np.asarray(state.fit),
+                best_x=np.asarray(state.best_x),
+                best_f=np.asarray(state.best_f),
+                gen=np.asarray(state.gen),
+                hist=np.asarray(hist, float),
             )
 
     _write_atomic(path, w)
@@ -165,16 +186,24 @@ def _save_checkpoint(path: Path, state: optimiser.GAState, hist: list[list[float
 def _load_checkpoint(path: Path) -> tuple[optimiser.GAState, list[list[float]]]:
     z = np.load(path)
     st = optimiser.GAState(
-        pop=jnp.asarray(z["pop"]), fit=jnp.asarray(z["fit"]), best_x=jnp.asarray(z["best_x"]),
-        best_f=jnp.asarray(z["best_f"]), gen=jnp.asarray(z["gen"]),
+        pop=jnp.asarray(z["pop"]),
+        fit=jnp.asarray(z["fit"]),
+        best_x=jnp.asarray(z["best_x"]),
+        best_f=jnp.asarray(z["best_f"]),
+        gen=jnp.asarray(z["gen"]),
     )
     return st, [list(r) for r in z["hist"]]
 
 
 def optimise(
-    cfg: dict, out: Path | None = None, resume: bool = False, prob: Problem | None = None,
-    log: Callable[[str], None] | None = None, stop_after: int | None = None,
-    base: simulate.Params | None = None, step_fns: tuple | None = None,
+    cfg: dict,
+    out: Path | None = None,
+    resume: bool = False,
+    prob: Problem | None = None,
+    log: Callable[[str], None] | None = None,
+    stop_after: int | None = None,
+    base: simulate.Params | None = None,
+    step_fns: tuple | None = None,
 ) -> dict:
     """Run the GA; returns {'best_x', 'best_f', 'history', 'names', 'state'}.
 
@@ -184,7 +213,7 @@ def optimise(
     log = log or (lambda s: print(s, file=sys.stderr, flush=True))
     prob = prob or make_problem(cfg)
     opt = cfg["optimiser"]
-    pop, gens = int(opt["population"]), int(opt["generations"])
+    gens = int(opt["generations"])
     base = prob.sim.default_params if base is None else base
     first, step = step_fns or make_steps(cfg, prob)
     base_key = jax.random.PRNGKey(int(opt["seed"]))
@@ -210,20 +239,34 @@ def optimise(
         ok = f > objectives.WORST / 2
         i = int(np.argmax(f))
         best = float(state.best_f)
-        row = [g, best, float(f[ok].mean()) if ok.any() else np.nan, float(f[ok].min()) if ok.any() else np.nan,
-               float(np.asarray(pen)[i]), float(np.asarray(gx)[i]), time.time() - t0]
+        row = [
+            g,
+            best,
+            float(f[ok].mean()) if ok.any() else np.nan,
+            float(f[ok].min()) if ok.any() else np.nan,
+            float(np.asarray(pen)[i]),
+            float(np.asarray(gx)[i]),
+            time.time() - t0,
+        ]
         hist.append(row)
         done = g - g0 + 1
         left = (time.time() - t_start) / done * (gens - g)
         unit = "m/s" if opt["objective"] == "speed" else "(-RMSE deg)"
-        log(f"gen {g:4d}/{gens}  best {best:8.3f} {unit}  gen-best Gx {row[5]:6.2f}  mean {row[2]:9.3f}  "
-            f"elapsed {row[-1]:6.1f}s  ~{left:5.0f}s left")
+        log(
+            f"gen {g:4d}/{gens}  best {best:8.3f} {unit}  gen-best Gx {row[5]:6.2f}  mean {row[2]:9.3f}  "
+            f"elapsed {row[-1]:6.1f}s  ~{left:5.0f}s left"
+        )
         if ckpt is not None and (g % int(opt["checkpoint_every"]) == 0 or g == gens):
             _save_checkpoint(ckpt, state, hist)
         if stop_after is not None and g >= stop_after:
             break
-    return {"best_x": np.asarray(state.best_x), "best_f": float(state.best_f), "history": np.asarray(hist),
-            "names": prob.names, "state": state}
+    return {
+        "best_x": np.asarray(state.best_x),
+        "best_f": float(state.best_f),
+        "history": np.asarray(hist),
+        "names": prob.names,
+        "state": state,
+    }
 
 
 def write_history(path: Path, hist: np.ndarray) -> None:

@@ -12,9 +12,9 @@ scale linearly with `k_tip`, so one eigen-solve fixes it. Damping is stiffness-p
 from __future__ import annotations
 
 import mujoco
+import numpy as np
 
 from . import config
-import numpy as np
 
 FLEX_CPM = {"L": 220.0, "A": 235.0, "R": 250.0, "S": 265.0, "X": 280.0}
 

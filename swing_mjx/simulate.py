@@ -16,9 +16,8 @@ the sample of step k is the state at `t_k = k dt` (MuJoCo's kinematics at the st
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from functools import partial
-from typing import Callable
 
 import jax
 import jax.numpy as jnp
@@ -142,7 +141,9 @@ def make(built: model.Built, cfg: dict) -> Simulator:
     offset = jnp.asarray([0.0, 0.0, 0.0, model.WRIST_OFFSET])
     pas = cfg["passive"]
     stop_args = (
-        float(np.deg2rad(pas["wrist_min_deg"])), pas["wrist_stop_stiffness"], pas["wrist_stop_damping"]
+        float(np.deg2rad(pas["wrist_min_deg"])),
+        pas["wrist_stop_stiffness"],
+        pas["wrist_stop_damping"],
     )
 
     def with_params(p: Params) -> mjx.Model:
@@ -180,15 +181,19 @@ def make(built: model.Built, cfg: dict) -> Simulator:
 
     def summary(timing: jax.Array, p: Params, ref: Ref) -> Summary:
         mxp = with_params(p)
-        I = COL  # noqa: N806
+        I = COL  # noqa: E741 (short: used on every line below)
 
         def body(carry, _):
             state, prev, acc = carry
             state, row, q = one_step(mxp, timing, p, state)
             x0, x1 = prev[I["rc_x"]], row[I["rc_x"]]
             cross = (
-                (x0 < ball[0]) & (x1 >= ball[0]) & (row[I["v_x"]] > 0)
-                & (row[I["rc_y"]] < 0) & (row[I["rc_z"]] < hub_z) & (prev[I["t"]] >= 0)
+                (x0 < ball[0])
+                & (x1 >= ball[0])
+                & (row[I["v_x"]] > 0)
+                & (row[I["rc_y"]] < 0)
+                & (row[I["rc_z"]] < hub_z)
+                & (prev[I["t"]] >= 0)
             )
             hit = cross & ~acc["impact"]
             alpha = jnp.clip((ball[0] - x0) / jnp.where(x1 > x0, x1 - x0, 1.0), 0.0, 1.0)
@@ -200,7 +205,9 @@ def make(built: model.Built, cfg: dict) -> Simulator:
                 "at": jnp.where(hit, prev + alpha * (row - prev), acc["at"]),
                 "toe_max": jnp.where(before, jnp.maximum(acc["toe_max"], row[I["toe"]]), acc["toe_max"]),
                 "lead_min": jnp.where(before, jnp.minimum(acc["lead_min"], row[I["lead"]]), acc["lead_min"]),
-                "plane_max": jnp.where(before, jnp.maximum(acc["plane_max"], row[I["plane"]]), acc["plane_max"]),
+                "plane_max": jnp.where(
+                    before, jnp.maximum(acc["plane_max"], row[I["plane"]]), acc["plane_max"]
+                ),
                 "tpk": jnp.where(
                     before, jnp.maximum(acc["tpk"], row[I["tau_torso"] : I["tau_wrist"] + 1]), acc["tpk"]
                 ),
@@ -222,19 +229,36 @@ def make(built: model.Built, cfg: dict) -> Simulator:
 
         big = jnp.asarray(1e9)
         acc0 = {
-            "impact": jnp.asarray(False), "at": jnp.zeros(NS), "toe_max": -big, "lead_min": big,
-            "plane_max": -big, "tpk": jnp.zeros(4), "exc": jnp.asarray(0.0), "chest": -big,
-            "xmax": -big, "zmin": big, "finite": jnp.asarray(True),
-            "sse": jnp.zeros(3), "n": jnp.asarray(0),
+            "impact": jnp.asarray(False),
+            "at": jnp.zeros(NS),
+            "toe_max": -big,
+            "lead_min": big,
+            "plane_max": -big,
+            "tpk": jnp.zeros(4),
+            "exc": jnp.asarray(0.0),
+            "chest": -big,
+            "xmax": -big,
+            "zmin": big,
+            "finite": jnp.asarray(True),
+            "sse": jnp.zeros(3),
+            "n": jnp.asarray(0),
         }
         prev0 = jnp.zeros(NS).at[I["t"]].set(-1.0)
         (_, _, acc), _ = jax.lax.scan(body, (init(mxp), prev0, acc0), None, length=n_steps)
         return Summary(
-            impact=acc["impact"], at_impact=acc["at"], toe_max=acc["toe_max"],
-            lead_min=acc["lead_min"], plane_max=acc["plane_max"], torque_peak=acc["tpk"],
-            range_excess_deg=acc["exc"], chest_violation=jnp.maximum(acc["chest"], 0.0),
-            rc_x_max=acc["xmax"], rc_z_min=acc["zmin"], finite=acc["finite"],
-            sse=acc["sse"], n_ref=acc["n"],
+            impact=acc["impact"],
+            at_impact=acc["at"],
+            toe_max=acc["toe_max"],
+            lead_min=acc["lead_min"],
+            plane_max=acc["plane_max"],
+            torque_peak=acc["tpk"],
+            range_excess_deg=acc["exc"],
+            chest_violation=jnp.maximum(acc["chest"], 0.0),
+            rc_x_max=acc["xmax"],
+            rc_z_min=acc["zmin"],
+            finite=acc["finite"],
+            sse=acc["sse"],
+            n_ref=acc["n"],
         )
 
     def trajectory(timing: jax.Array, p: Params) -> tuple[jax.Array, jax.Array]:
@@ -252,7 +276,13 @@ def make(built: model.Built, cfg: dict) -> Simulator:
     summary_j = jax.jit(summary)
     batch = jax.jit(jax.vmap(summary, in_axes=(0, 0, None)))
     return Simulator(
-        built=built, mx=mx, n_steps=n_steps, dt=dt, summary=summary_j,
-        batch_summary=batch, summary_fn=summary, trajectory=jax.jit(trajectory),
+        built=built,
+        mx=mx,
+        n_steps=n_steps,
+        dt=dt,
+        summary=summary_j,
+        batch_summary=batch,
+        summary_fn=summary,
+        trajectory=jax.jit(trajectory),
         default_params=default_params(built, cfg),
     )

@@ -9,36 +9,70 @@ single `vmap`. A rigid club has no shaft joints, so it is its own (second) model
 from __future__ import annotations
 
 import csv
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import config, model, plots, report, run, shaft, simulate
+from . import config, plots, report, run, shaft, simulate
 
 
 def flex_params(cfg: dict, flex: str, base: simulate.Params) -> tuple[simulate.Params, float, float]:
     """Params for one flex, its requested cpm and the model's calibrated first-mode cpm."""
     c = config.merge(cfg, {"shaft": {"flex": flex}})
     k, d, f = shaft.calibrate(c)
-    return simulate.Params(base.tm_scale, base.omega_scale, jnp.asarray(k), jnp.asarray(d)), shaft.target_cpm(c), f
+    return (
+        simulate.Params(base.tm_scale, base.omega_scale, jnp.asarray(k), jnp.asarray(d)),
+        shaft.target_cpm(c),
+        f,
+    )
 
 
 COLS = (
-    "flex", "cpm", "model_cpm", "k_butt", "k_mid", "k_tip", "run", "fitness", "gx", "gy", "gz", "speed",
-    "impact_time_s", "toe_at_impact_cm", "lead_at_impact_cm", "toe_max_cm", "lag_max_cm",
-    "face_deg", "loft_deg",
+    "flex",
+    "cpm",
+    "model_cpm",
+    "k_butt",
+    "k_mid",
+    "k_tip",
+    "run",
+    "fitness",
+    "gx",
+    "gy",
+    "gz",
+    "speed",
+    "impact_time_s",
+    "toe_at_impact_cm",
+    "lead_at_impact_cm",
+    "toe_max_cm",
+    "lag_max_cm",
+    "face_deg",
+    "loft_deg",
 )
 
 
 def _row(flex, cpm, fcpm, k, kind, fit, rep) -> list:
     d = rep["shaft_deflection_cm"]
     v = rep["clubhead_velocity_mps"] if rep["impact"] else [np.nan] * 3
-    return [flex, cpm, fcpm, *([k[0], k[2], k[4]] if k is not None else [np.nan] * 3), kind, fit, *v,
-            rep["clubhead_speed_mps"], rep["impact_time_s"], d["toe_at_impact"], d["lead_at_impact"],
-            d["toe_max"], d["lead_lag_min"], rep["face_angle_deg"], rep["dynamic_loft_deg"]]
+    return [
+        flex,
+        cpm,
+        fcpm,
+        *([k[0], k[2], k[4]] if k is not None else [np.nan] * 3),
+        kind,
+        fit,
+        *v,
+        rep["clubhead_speed_mps"],
+        rep["impact_time_s"],
+        d["toe_at_impact"],
+        d["lead_at_impact"],
+        d["toe_max"],
+        d["lead_lag_min"],
+        rep["face_angle_deg"],
+        rep["dynamic_loft_deg"],
+    ]
 
 
 def run_sweep(cfg: dict, out: Path | None, quick: bool, log: Callable[[str], None] = print) -> int:
@@ -96,4 +130,3 @@ def run_sweep(cfg: dict, out: Path | None, quick: bool, log: Callable[[str], Non
         plots.sweep_figures(table, COLS, curves, out)
         print(f"results in {out}/: sweep.csv, sweep_deflections.png, sweep_vs_cpm.png")
     return 0
-

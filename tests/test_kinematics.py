@@ -27,7 +27,11 @@ def good_rows(n=150, dt=0.002):
         ("0,1,x,3\n", HEAD, ["line 2", "not a number"]),
         ("0,1,nan,3\n", HEAD, ["line 2", "non-finite"]),
         ("0,1,2,3\n" * 5, HEAD, ["at least 20"]),
-        ("".join(f"{t},1,2,3\n" for t in [0, 1, 2, 2] + list(range(3, 30))), HEAD, ["line 5", "time must increase"]),
+        (
+            "".join(f"{t},1,2,3\n" for t in [0, 1, 2, 2] + list(range(3, 30))),
+            HEAD,
+            ["line 5", "time must increase"],
+        ),
     ],
 )
 def test_malformed_files(tmp_path, body, head, words):

@@ -9,9 +9,14 @@ from swing_mjx import optimiser as ga
 
 def params(n, gens, lo=-5.0, hi=5.0):
     return ga.GAParams(
-        lo=jnp.full(n, lo), hi=jnp.full(n, hi), crossover_rate=jnp.asarray(0.9),
-        mutation_rate=jnp.asarray(0.2), mutation_decay=jnp.asarray(2.0),
-        generations=jnp.asarray(float(gens)), elite=2, tournament=3,
+        lo=jnp.full(n, lo),
+        hi=jnp.full(n, hi),
+        crossover_rate=jnp.asarray(0.9),
+        mutation_rate=jnp.asarray(0.2),
+        mutation_decay=jnp.asarray(2.0),
+        generations=jnp.asarray(float(gens)),
+        elite=2,
+        tournament=3,
     )
 
 

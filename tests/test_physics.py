@@ -36,15 +36,18 @@ def test_summary_matches_trajectory(sim, both, cfg):
     x0, x1 = rows[k - 1, c["rc_x"]], rows[k, c["rc_x"]]
     assert x0 < sim.built.ball[0] <= x1  # the two steps that bracket the crossing
     assert float(s.at_impact[c["rc_x"]]) == pytest.approx(sim.built.ball[0], abs=1e-5)
-    before = rows[: k, c["toe"]]
+    before = rows[:k, c["toe"]]
     assert float(s.toe_max) == pytest.approx(max(before.max(), rows[k, c["toe"]]), abs=1e-6)
 
 
 def _energy_run(integrator: str, dt: float, seconds: float) -> np.ndarray:
     cfg = config.load(
         overrides=[
-            f"sim.integrator='{integrator}'", f"sim.dt={dt}", "shaft.damping_ratio=0.0",
-            "passive.wrist_stop_stiffness=0.0", "passive.wrist_stop_damping=0.0",
+            f"sim.integrator='{integrator}'",
+            f"sim.dt={dt}",
+            "shaft.damping_ratio=0.0",
+            "passive.wrist_stop_stiffness=0.0",
+            "passive.wrist_stop_damping=0.0",
         ]
     )
     b = model.build(cfg)

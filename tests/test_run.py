@@ -9,7 +9,10 @@ import pytest
 from swing_mjx import cli, config, run
 
 TINY = [
-    "sim.horizon=0.3", "sim.dt=0.0005", "optimiser.population=8", "optimiser.generations=4",
+    "sim.horizon=0.3",
+    "sim.dt=0.0005",
+    "optimiser.population=8",
+    "optimiser.generations=4",
     "optimiser.checkpoint_every=2",
 ]
 
@@ -40,9 +43,18 @@ def test_optimise_cli_writes_run_directory(tmp_path, capsys):
     out = tmp_path / "run"
     args = ["optimise", "configs/quick.toml", "--out", str(out)] + sum([["--set", s] for s in TINY], [])
     assert cli.main(args) == 0
-    for name in ("config.toml", "history.csv", "best.json", "trajectory.npz", "checkpoint.npz",
-                 "fig7_angles_velocity_torques.png", "fig8_swing_plane.png", "fig9_shaft_deflection.png",
-                 "strobe.png", "convergence.png"):
+    for name in (
+        "config.toml",
+        "history.csv",
+        "best.json",
+        "trajectory.npz",
+        "checkpoint.npz",
+        "fig7_angles_velocity_torques.png",
+        "fig8_swing_plane.png",
+        "fig9_shaft_deflection.png",
+        "strobe.png",
+        "convergence.png",
+    ):
         assert (out / name).exists(), name
     rows = list(csv.DictReader(open(out / "history.csv")))
     assert [int(r["generation"]) for r in rows] == [0, 1, 2, 3, 4]
@@ -58,8 +70,15 @@ def test_simulate_cli_json_and_out(tmp_path, capsys):
     out = tmp_path / "sim"
     assert cli.main(["simulate", "configs/paper.toml", "--json", "--out", str(out)]) == 0
     r = json.loads(capsys.readouterr().out)
-    for k in ("impact_time_s", "clubhead_velocity_mps", "peak_torque_nm", "shaft_deflection_cm",
-              "swing_plane_deg", "face_angle_deg", "dynamic_loft_deg"):
+    for k in (
+        "impact_time_s",
+        "clubhead_velocity_mps",
+        "peak_torque_nm",
+        "shaft_deflection_cm",
+        "swing_plane_deg",
+        "face_angle_deg",
+        "dynamic_loft_deg",
+    ):
         assert k in r
     assert r["impact"] and 0.1 < r["impact_time_s"] < 0.4
     vx, vy, vz = r["clubhead_velocity_mps"]
