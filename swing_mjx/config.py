@@ -104,6 +104,8 @@ def _schema() -> dict[str, dict[str, tuple[Any, str, Any]]]:
     s["shaft"] = {
         "flex": ("R", "L/A/R/S/X/rigid/custom", lambda v: v in ("L", "A", "R", "S", "X", "rigid", "custom")),
         "cpm": (250.0, "cycles/min", _pos),
+        # the named flexes' frequencies, L, A, R, S, X (butt clamped, head on)
+        "flex_cpm": ([220.0, 235.0, 250.0, 265.0, 280.0], "cycles/min", lambda v: all(x > 0 for x in v)),
         "butt_tip_ratio": (3.5, "-", lambda v: v >= 1.0),
         "damping_ratio": (0.03, "-", _nonneg),
     }

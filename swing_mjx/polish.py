@@ -30,26 +30,30 @@ def polish(prob: Problem, x0: np.ndarray, steps: int, lr: float, log: Callable[[
     opt = optax.adam(lr)
     x = jnp.asarray(x0)
     state = opt.init(x)
-    f0, _ = value_and_grad(x)
-    best_x, best_f = x, float(f0)
-    history = [best_f]
-    for i in range(steps):
-        f, g = value_and_grad(x)
+    f0 = None
+    best_x, best_f = x, -np.inf
+    history = []
+    for i in range(steps + 1):
+        f, g = value_and_grad(x)  # the value at x, and the way up from it
+        f = float(f)
+        f0 = f if f0 is None else f0
+        history.append(f)
+        if f > best_f:
+            best_x, best_f = x, f
+        if i:
+            log(f"polish step {i}/{steps}: fitness {f:.3f} (best {best_f:.3f}, GA {f0:.3f})")
+        if i == steps:
+            break
         if not np.all(np.isfinite(np.asarray(g))):
-            log(f"polish step {i}: non-finite gradient, stopping")
+            log(f"polish step {i + 1}: non-finite gradient, stopping")
             break
         upd, state = opt.update(-g, state, x)  # ascend
         x = jnp.clip(optax.apply_updates(x, upd), lo, hi)
-        f_new = float(fitness(x))
-        history.append(f_new)
-        if f_new > best_f:
-            best_x, best_f = x, f_new
-        log(f"polish step {i + 1}/{steps}: fitness {f_new:.3f} (best {best_f:.3f}, GA {float(f0):.3f})")
     return {
         "x": np.asarray(best_x),
         "fitness": best_f,
-        "ga_fitness": float(f0),
-        "improved": best_f > float(f0),
-        "gain": best_f - float(f0),
+        "ga_fitness": f0,
+        "improved": best_f > f0,
+        "gain": best_f - f0,
         "history": history,
     }

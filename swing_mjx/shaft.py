@@ -16,12 +16,15 @@ import numpy as np
 
 from . import config
 
-FLEX_CPM = {"L": 220.0, "A": 235.0, "R": 250.0, "S": 265.0, "X": 280.0}
+FLEXES = ("L", "A", "R", "S", "X")
 
 
 def target_cpm(cfg: dict) -> float:
+    """The requested frequency: a named flex's (`shaft.flex_cpm`) or `shaft.cpm` for "custom"."""
     flex = cfg["shaft"]["flex"]
-    return FLEX_CPM[flex] if flex in FLEX_CPM else float(cfg["shaft"]["cpm"])
+    if flex in FLEXES:
+        return float(cfg["shaft"]["flex_cpm"][FLEXES.index(flex)])
+    return float(cfg["shaft"]["cpm"])
 
 
 def profile(butt_tip_ratio: float) -> np.ndarray:

@@ -41,7 +41,7 @@ def clamped_frequency_cpm(cfg: dict) -> float:
 def test_simulated_clamped_frequency_matches_requested_cpm(flex):
     cfg = config.load(overrides=[f"shaft.flex='{flex}'"])
     f = clamped_frequency_cpm(cfg)
-    assert f == pytest.approx(shaft.FLEX_CPM[flex], rel=0.02)
+    assert f == pytest.approx({"L": 220.0, "R": 250.0, "X": 280.0}[flex], rel=0.02)
 
 
 def test_custom_cpm_and_profile():
