@@ -30,7 +30,7 @@ import jax.numpy as jnp
 import mujoco
 import numpy as np
 
-from . import config, model, native, run, simulate
+from . import config, model, native, optimiser, run, simulate
 
 
 def _pop(key: jax.Array, prob: run.Problem, n: int) -> jax.Array:
@@ -83,6 +83,23 @@ def native_eval(
         "steps_per_s": pop * n_steps / sec,
         "threads": threads,
     }
+
+
+def ga_overhead(prob: run.Problem, cfg: dict, pop: int) -> dict:
+    """Time of one GA ask + tell (selection, crossover, mutation, elitism) without the evaluation."""
+    gp = run.ga_params(cfg, prob)
+    key = jax.random.PRNGKey(0)
+    st = optimiser.init(key, gp, pop)
+    st = optimiser.tell(st, st.pop, jnp.arange(pop, dtype=float))
+
+    @jax.jit
+    def ga_step(k, st):
+        x = optimiser.ask(k, st, gp)
+        return optimiser.tell(st, x, jnp.sum(x, axis=1))
+
+    jax.block_until_ready(ga_step(key, st))
+    sec = _time(lambda: jax.block_until_ready(ga_step(key, st)), 20)
+    return {"population": pop, "seconds": sec}
 
 
 def native_single(built: model.Built, n_steps: int) -> dict:
@@ -176,6 +193,8 @@ def run_bench(
         )
         res["native"].append(r)
     res["native_single_thread_c_step"] = native_single(built, 20000)
+    res["ga_overhead"] = ga_overhead(prob, cfg, pops[-1])
+    res["ga_overhead"]["fraction_of_evaluation"] = res["ga_overhead"]["seconds"] / res["mjx"][-1]["seconds"]
     big_m, big_n = res["mjx"][-1], res["native"][-1]
     res["ratio_mjx_over_native"] = big_m["steps_per_s"] / big_n["steps_per_s"]
     res["ratio_by_population"] = {

@@ -21,6 +21,15 @@ def _host_devices() -> None:
         os.environ["XLA_FLAGS"] = f"{flags} --xla_force_host_platform_device_count={n}".strip()
 
 
+def _quiet_imports() -> None:
+    """Import MuJoCo MJX with its optional-backend notices ("Failed to import warp") sent to stderr,
+    so that stdout carries only what the command prints (one JSON object with --json)."""
+    import contextlib
+
+    with contextlib.redirect_stdout(sys.stderr):
+        import mujoco.mjx  # noqa: F401
+
+
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="swing-mjx", description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -60,6 +69,7 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     _host_devices()
+    _quiet_imports()
     from . import config, kinematics
 
     try:
@@ -77,8 +87,9 @@ def main(argv: list[str] | None = None) -> int:
                 cfg["golfer"]["poly_degree"],
                 cfg["golfer"]["start"],
             )
-        if args.out is not None and args.out.exists() and not args.out.is_dir():
-            raise config.ConfigError(f"--out '{args.out}': exists and is not a directory")
+        out = getattr(args, "out", None)
+        if out is not None and out.exists() and not out.is_dir():
+            raise config.ConfigError(f"--out '{out}': exists and is not a directory")
     except (config.ConfigError, kinematics.KinematicsError) as e:
         print(f"swing-mjx: error: {e}", file=sys.stderr)
         return 2

@@ -74,3 +74,9 @@ def test_cli_bad_input_exit_2_nothing_written(tmp_path, capsys, args):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("swing-mjx: error:")
     assert not out.exists()
+
+
+def test_bench_bad_set_exit_2(capsys):
+    assert cli.main(["bench", "--set", "sim.dt=-1.0"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "sim.dt" in err[0]

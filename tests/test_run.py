@@ -89,3 +89,38 @@ def test_simulate_cli_json_and_out(tmp_path, capsys):
         assert (out / name).exists(), name
     z = np.load(out / "trajectory.npz")
     assert z["samples"].shape[1] == len(z["columns"])
+
+
+@pytest.mark.slow
+def test_gradient_polish_never_returns_worse(tiny):
+    from swing_mjx import polish
+
+    cfg, prob, steps = tiny
+    a = run.optimise(cfg, None, prob=prob, step_fns=steps, log=lambda s: None)
+    res = polish.polish(prob, a["best_x"], 2, 0.001, log=lambda s: None)
+    assert res["fitness"] >= res["ga_fitness"] == pytest.approx(a["best_f"], abs=1e-4)
+    assert np.all(res["x"] >= prob.lo) and np.all(res["x"] <= prob.hi)
+
+
+def test_simulate_json_stdout_is_one_json_object():
+    """In a fresh process (MJX's import notices must not reach stdout)."""
+    import subprocess
+    import sys
+
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "swing_mjx",
+            "simulate",
+            "configs/paper.toml",
+            "--json",
+            "--set",
+            "sim.horizon=0.35",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    r = json.loads(out.stdout)
+    assert r["impact"] and r["clubhead_velocity_mps"][0] > 10
