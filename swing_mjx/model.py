@@ -62,6 +62,26 @@ class Built:
     first_mode_cpm: float
 
 
+def shaft_bodies(seg: dict, rigid: bool = False) -> str:
+    """Club_Mid1, Club_Mid2, Club_Distal nested, each on a two-axis shaft joint (none if rigid)."""
+    lens = [seg[b]["length"] for b in CLUB_BODIES]
+
+    def nested(i: int) -> str:
+        if i == len(CLUB_BODIES):
+            return ""
+        name = CLUB_BODIES[i]
+        joints = (
+            ""
+            if rigid
+            else (
+                f'<joint name="s{i}x" type="hinge" axis="1 0 0"/><joint name="s{i}y" type="hinge" axis="0 1 0"/>'
+            )
+        )
+        return f'<body name="{name}" pos="0 0 {lens[i - 1]:.9g}">{joints}{_inertial(seg[name])}{nested(i + 1)}</body>'
+
+    return nested(1)
+
+
 def mjcf(cfg: dict, g: geometry.Geometry, rigid: bool) -> str:
     seg = config.segments(cfg)
     torso_rot = np.column_stack([[1.0, 0.0, 0.0], np.cross(g.tz, [1.0, 0.0, 0.0]), g.tz])  # z along Tz
@@ -80,24 +100,7 @@ def mjcf(cfg: dict, g: geometry.Geometry, rigid: bool) -> str:
     ap, aq = rel(torso_rot, g.hub, arm_rot, g.shoulder)
     cp, cq = rel(arm_rot, g.shoulder, club, g.wrist)
     sz_local = arm_rot.T @ g.sz
-    lens = [seg[b]["length"] for b in CLUB_BODIES]
     integ = {"euler": "Euler", "rk4": "RK4", "implicitfast": "implicitfast"}[cfg["sim"]["integrator"]]
-
-    def shaft_joints(i: int) -> str:
-        if rigid:
-            return ""
-        return (
-            f'<joint name="s{i}x" type="hinge" axis="1 0 0"/><joint name="s{i}y" type="hinge" axis="0 1 0"/>'
-        )
-
-    def nested(i: int) -> str:
-        if i == len(CLUB_BODIES):
-            return ""
-        name = CLUB_BODIES[i]
-        return (
-            f'<body name="{name}" pos="0 0 {lens[i - 1]:.9g}">{shaft_joints(i)}'
-            f"{_inertial(seg[name])}{nested(i + 1)}</body>"
-        )
 
     return f"""<mujoco model="swing_mjx">
   <compiler angle="radian" autolimits="true"/>
@@ -116,7 +119,7 @@ def mjcf(cfg: dict, g: geometry.Geometry, rigid: bool) -> str:
         <body name="club_proximal" pos="{_v(cp)}" quat="{_v(cq)}">
           <joint name="wrist" type="hinge" axis="0 -1 0"/>
           {_inertial(seg["club_proximal"])}
-          {nested(1)}
+          {shaft_bodies(seg, rigid)}
         </body>
       </body>
     </body>

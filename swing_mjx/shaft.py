@@ -34,25 +34,13 @@ def profile(butt_tip_ratio: float) -> np.ndarray:
 
 
 def clamped_mjcf(cfg: dict) -> str:
-    from .model import CLUB_BODIES, _inertial
+    from .model import _inertial, shaft_bodies
 
     seg = config.segments(cfg)
-    lens = [seg[b]["length"] for b in CLUB_BODIES]
-
-    def nested(i: int) -> str:
-        if i == len(CLUB_BODIES):
-            return ""
-        name = CLUB_BODIES[i]
-        return (
-            f'<body name="{name}" pos="0 0 {lens[i - 1]:.9g}">'
-            f'<joint name="s{i}x" type="hinge" axis="1 0 0"/>'
-            f'<joint name="s{i}y" type="hinge" axis="0 1 0"/>'
-            f"{_inertial(seg[name])}{nested(i + 1)}</body>"
-        )
 
     return f"""<mujoco><option gravity="0 0 0" timestep="{cfg["sim"]["dt"]:.9g}">
   <flag contact="disable"/></option>
-  <worldbody><body name="club_proximal">{_inertial(seg["club_proximal"])}{nested(1)}</body>
+  <worldbody><body name="club_proximal">{_inertial(seg["club_proximal"])}{shaft_bodies(seg)}</body>
   </worldbody></mujoco>"""
 
 
