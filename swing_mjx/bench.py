@@ -48,7 +48,7 @@ def _time(f: Callable[[], object], repeats: int) -> float:
 
 
 def mjx_eval(prob: run.Problem, pop: int, repeats: int = 2) -> dict:
-    shard = run._sharding(pop)
+    shard = run.population_sharding(pop)
     x = _pop(jax.random.PRNGKey(pop), prob, pop)
     if shard is not None:
         x = jax.device_put(x, shard)

@@ -123,7 +123,7 @@ def ga_params(cfg: dict, prob: Problem) -> optimiser.GAParams:
     )
 
 
-def _sharding(pop: int):
+def population_sharding(pop: int):
     """Shard the population over the host's devices (one per core) when it divides evenly."""
     devs = jax.devices()
     if len(devs) < 2 or pop % len(devs):
@@ -136,7 +136,7 @@ def make_steps(cfg: dict, prob: Problem) -> tuple[Callable, Callable]:
     """The GA's first evaluation and its generation step, each one jit-compiled function."""
     pop = int(cfg["optimiser"]["population"])
     gp = ga_params(cfg, prob)
-    shard = _sharding(pop)
+    shard = population_sharding(pop)
 
     def evaluate(x, base):
         if shard is not None:
