@@ -1,0 +1,68 @@
+"""Speed fitness and penalties on hand-made summaries (no simulation needed)."""
+
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from swing_mjx import config, objectives
+from swing_mjx.simulate import COL, NS, Summary
+
+BALL = jnp.asarray([0.2, -1.0, 0.03])
+PEN = config.defaults()["penalty"]
+
+
+def summary(**kw):
+    at = np.zeros(NS)
+    at[COL["v_x"]] = 40.0
+    at[COL["rc_y"]], at[COL["rc_z"]] = -1.0, 0.03
+    base = dict(
+        impact=True,
+        at_impact=at,
+        toe_max=0.05,
+        lead_min=-0.04,
+        plane_max=160.0,
+        torque_peak=np.zeros(4),
+        range_excess_deg=0.0,
+        chest_violation=0.0,
+        rc_x_max=0.5,
+        rc_z_min=0.02,
+        finite=True,
+        sse=np.zeros(3),
+        n_ref=0,
+    )
+    base.update(kw)
+    return Summary(**{k: jnp.asarray(v) for k, v in base.items()})
+
+
+def test_clean_hit_scores_its_speed():
+    f, p = objectives.speed_fitness(summary(), BALL, PEN)
+    assert float(f) == pytest.approx(40.0)
+    assert all(float(v) == 0.0 for v in p.values())
+
+
+def test_penalties_are_graded():
+    at = np.asarray(summary().at_impact).copy()
+    at[COL["face"]] = PEN["face_tolerance_deg"] + 4.0
+    at[COL["rc_z"]] = 0.03 + PEN["miss_tolerance"] + 0.1
+    f, p = objectives.speed_fitness(summary(at_impact=at, range_excess_deg=2.0), BALL, PEN)
+    assert float(p["face"]) == pytest.approx(4.0 * PEN["face_per_deg"])
+    assert float(p["miss"]) == pytest.approx(0.1 * PEN["miss_per_m"], rel=1e-5)
+    assert float(p["range"]) == pytest.approx(2.0 * PEN["range_per_deg"])
+    assert float(f) == pytest.approx(40.0 - sum(float(v) for v in p.values()), rel=1e-6)
+
+
+def test_no_impact_is_graded_by_how_short_the_club_stayed():
+    near = objectives.speed_fitness(summary(impact=False, rc_x_max=0.1), BALL, PEN)[0]
+    far = objectives.speed_fitness(summary(impact=False, rc_x_max=-0.5), BALL, PEN)[0]
+    assert float(far) < float(near) < 0.0
+
+
+def test_non_finite_swings_score_worst():
+    f, _ = objectives.speed_fitness(summary(finite=False), BALL, PEN)
+    assert float(f) == objectives.WORST
+    at = np.asarray(summary().at_impact).copy()
+    at[COL["v_x"]] = np.nan
+    f2, _ = objectives.speed_fitness(summary(at_impact=at), BALL, PEN)
+    assert float(f2) == objectives.WORST
+    worst_finite = objectives.speed_fitness(summary(impact=False, rc_x_max=-100.0), BALL, PEN)[0]
+    assert float(worst_finite) > objectives.WORST
