@@ -186,8 +186,7 @@ def run_bench(
             f"mjx     P={p:5d}: {r['seconds']:.3f} s  {r['swings_per_s']:9.1f} swings/s  {r['steps_per_s']:12.0f} steps/s"
         )
         res["mjx"].append(r)
-        nat_steps = n_steps if (not quick or p <= 256) else n_steps
-        r = native_eval(built, cfg, prob, p, nat_steps)
+        r = native_eval(built, cfg, prob, p, n_steps)
         log(
             f"native  P={p:5d}: {r['seconds']:.3f} s  {r['swings_per_s']:9.1f} swings/s  {r['steps_per_s']:12.0f} steps/s"
         )

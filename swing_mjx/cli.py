@@ -77,16 +77,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.cmd == "validate":
             cfg = config.merge(cfg, {"optimiser": {"objective": "validate"}})
         if args.cmd in ("optimise", "validate") and cfg["optimiser"]["objective"] == "validate":
-            if not cfg["golfer"]["csv"]:
-                raise config.ConfigError(
-                    "config key 'golfer.csv': the validation run needs a golfer file (got '')"
-                )
-            kinematics.load(
-                cfg["golfer"]["csv"],
-                cfg["golfer"]["cutoff_hz"],
-                cfg["golfer"]["poly_degree"],
-                cfg["golfer"]["start"],
-            )
+            kinematics.from_config(cfg)
         out = getattr(args, "out", None)
         if out is not None and out.exists() and not out.is_dir():
             raise config.ConfigError(f"--out '{out}': exists and is not a directory")

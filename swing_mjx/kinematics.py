@@ -104,6 +104,16 @@ def load(path: str | Path, cutoff_hz: float, degree: int, start: str = "torso") 
     return fit(t, ang, cutoff_hz, degree, start)
 
 
+def from_config(cfg: dict) -> GolferFit:
+    """The config's golfer (`[golfer]`), fitted; ConfigError if none is named."""
+    from .config import ConfigError
+
+    g = cfg["golfer"]
+    if not g["csv"]:
+        raise ConfigError("config key 'golfer.csv': the validation run needs a golfer file (got '')")
+    return load(g["csv"], g["cutoff_hz"], g["poly_degree"], g["start"])
+
+
 def write_csv(path: str | Path, t: np.ndarray, ang: np.ndarray, comment: str = "") -> None:
     lines = [f"# {c}" for c in comment.splitlines()] + [", ".join(HEADER)]
     lines += [f"{a:.4f}, {b:.4f}, {c:.4f}, {d:.4f}" for a, (b, c, d) in zip(t, ang)]

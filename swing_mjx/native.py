@@ -44,13 +44,9 @@ def trajectory(built: model.Built, cfg: dict, timing: np.ndarray, n_steps: int) 
     d.qpos[:], d.qvel[:] = built.qpos_init, built.qvel_init
     c = outcomes.consts_from(built)
     law = _Law(cfg, cfg["timing"]["tm_scale"], cfg["timing"]["omega_scale"])
-    club = np.array([m.body(b).id for b in model.CLUB_BODIES])
-    m_club = m.body_mass[club].sum()
 
     def momentum() -> np.ndarray:
-        w = d.cvel[club, :3]
-        v = d.cvel[club, 3:] + np.cross(w, d.xipos[club] - d.subtree_com[c.root])
-        return m.body_mass[club] @ v
+        return outcomes.club_momentum(d.cvel, d.xipos, d.subtree_com, c, xp=np)
 
     mujoco.mj_forward(m, d)
     mom_prev = momentum()
@@ -62,9 +58,8 @@ def trajectory(built: model.Built, cfg: dict, timing: np.ndarray, n_steps: int) 
         mujoco.mj_step(m, d)
         s = outcomes.sample(d.xpos, d.xmat, d.cvel, d.subtree_com, c, xp=np)
         mom = momentum()
-        f_hand = (mom - mom_prev) / m.opt.timestep - m_club * m.opt.gravity
+        radial = outcomes.radial_force(mom, mom_prev, m.opt.timestep, d.xmat, c)
         mom_prev = mom
-        radial = -(f_hand @ d.xmat[c.prox].reshape(3, 3)[:, 2])
         rows[k] = np.concatenate([[t], np.rad2deg(q), qd, tau, s, [radial]])
     return rows
 

@@ -55,13 +55,19 @@ class Consts:
     head_depth: float  # along Club_Distal's z, from its joint to r_c
     hosel_depth: float  # along Club_Distal's z, from its joint to the hosel (shaft end)
     face_normal: np.ndarray  # outward face normal in Club_Distal's frame
+    club: np.ndarray  # body ids of the four club segments
+    club_mass: np.ndarray  # their masses (kg)
+    gravity: np.ndarray  # (3,) m/s^2
     cam_right: np.ndarray
     cam_up: np.ndarray
     tz: np.ndarray
 
 
 def consts_from(built) -> Consts:
+    from .model import CLUB_BODIES  # model imports this module
+
     m = built.mj
+    club = np.array([m.body(b).id for b in CLUB_BODIES])
     return Consts(
         torso=m.body("torso").id,
         arm=m.body("arm").id,
@@ -71,6 +77,9 @@ def consts_from(built) -> Consts:
         head_depth=float(built.head_depth),
         hosel_depth=float(built.hosel_depth),
         face_normal=np.asarray(built.face_normal),
+        club=club,
+        club_mass=np.asarray(m.body_mass[club]),
+        gravity=np.asarray(m.opt.gravity),
         cam_right=np.asarray(built.cam_right),
         cam_up=np.asarray(built.cam_up),
         tz=np.asarray(built.geom.tz),
@@ -123,6 +132,21 @@ def sample(xpos, xmat, cvel, subtree_com, c: Consts, xp=jnp):
             gap,
         ]
     )
+
+
+def club_momentum(cvel, xipos, subtree_com, c: Consts, xp=jnp):
+    """Linear momentum (kg m/s) of the club's four segments."""
+    w = cvel[c.club, :3]
+    v = cvel[c.club, 3:] + xp.cross(w, xipos[c.club] - subtree_com[c.root])
+    return c.club_mass @ v
+
+
+def radial_force(mom, mom_prev, dt: float, xmat, c: Consts):
+    """The hands' force on the club (its rate of change of momentum minus its weight) along
+    Club_Proximal's axis, pull toward the hands positive (N); a backward difference over one step."""
+    xmat = xmat.reshape(xmat.shape[:-1] + (3, 3)) if xmat.shape[-1] == 9 else xmat
+    f_hand = (mom - mom_prev) / dt - c.club_mass.sum() * c.gravity
+    return -(f_hand @ xmat[c.prox][:, 2])
 
 
 def camera_axes(cam_pos: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

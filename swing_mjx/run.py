@@ -23,7 +23,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import config, kinematics, model, objectives, optimiser, report, simulate
+from . import kinematics, model, objectives, optimiser, report, simulate
 
 
 @dataclass(frozen=True)
@@ -58,24 +58,14 @@ def make_problem(cfg: dict, sim: simulate.Simulator | None = None) -> Problem:
     golfer = None
     ref = simulate.Ref.none(cfg["golfer"]["poly_degree"])
     if objective == "validate":
-        if not cfg["golfer"]["csv"]:
-            raise config.ConfigError(
-                "config key 'golfer.csv': the validation run needs a golfer file (got '')"
-            )
-        golfer = kinematics.load(
-            cfg["golfer"]["csv"],
-            cfg["golfer"]["cutoff_hz"],
-            cfg["golfer"]["poly_degree"],
-            cfg["golfer"]["start"],
-        )
+        golfer = kinematics.from_config(cfg)
         ref = simulate.Ref(coef=jnp.asarray(golfer.coef), t_end=jnp.asarray(golfer.t_end))
     ball = jnp.asarray(sim.built.ball)
     pen = cfg["penalty"]
 
     def member(x, base: simulate.Params):
         """Timing and per-member Params; the shaft (and, for speed runs, the scales) from `base`."""
-        lead = x.shape[:-1]
-        p = jax.tree_util.tree_map(lambda a: jnp.broadcast_to(a, lead + jnp.shape(a)), base)
+        p = simulate.broadcast(base, x.shape[:-1])
         if objective == "validate":
             p = simulate.Params(
                 tm_scale=x[..., 8], omega_scale=x[..., 9], stiffness=p.stiffness, damping=p.damping

@@ -107,9 +107,10 @@ def default_params(built: model.Built, cfg: dict) -> Params:
     )
 
 
-def broadcast(p: Params, n: int) -> Params:
-    """Params with a leading population axis of size n."""
-    return jax.tree_util.tree_map(lambda x: jnp.broadcast_to(x, (n,) + jnp.shape(x)), p)
+def broadcast(p: Params, lead: int | tuple[int, ...]) -> Params:
+    """Params with leading population axes: `lead` members (an int) or a leading shape."""
+    lead = (lead,) if isinstance(lead, int) else tuple(lead)
+    return jax.tree_util.tree_map(lambda x: jnp.broadcast_to(x, lead + jnp.shape(x)), p)
 
 
 def timing_vector(cfg: dict) -> np.ndarray:
@@ -126,10 +127,6 @@ def make(built: model.Built, cfg: dict) -> Simulator:
     n_steps = int(round(cfg["sim"]["horizon"] / dt))
     ball = jnp.asarray(built.ball)
     hub_z = float(built.geom.hub[2])
-    club_ids = np.array([m.body(b).id for b in model.CLUB_BODIES])
-    club_mass = jnp.asarray(m.body_mass[club_ids])
-    m_club = float(np.sum(m.body_mass[club_ids]))
-    gvec = jnp.asarray(m.opt.gravity)
     pen = cfg["penalty"]
     q_lo = jnp.deg2rad(jnp.asarray(pen["q_min_deg"]))
     q_hi = jnp.deg2rad(jnp.asarray(pen["q_max_deg"]))
@@ -155,9 +152,7 @@ def make(built: model.Built, cfg: dict) -> Simulator:
         )
 
     def club_momentum(d: mjx.Data) -> jax.Array:
-        w = d.cvel[club_ids, :3]
-        v = d.cvel[club_ids, 3:] + jnp.cross(w, d.xipos[club_ids] - d.subtree_com[c.root])
-        return club_mass @ v
+        return outcomes.club_momentum(d.cvel, d.xipos, d.subtree_com, c)
 
     def one_step(mxp, timing, p: Params, carry):
         d, mom_prev = carry
@@ -167,8 +162,7 @@ def make(built: model.Built, cfg: dict) -> Simulator:
         d = mjx.step(mxp, d.replace(ctrl=tau.at[3].add(stop)))
         s = outcomes.sample(d.xpos, d.xmat, d.cvel, d.subtree_com, c)
         mom = club_momentum(d)
-        f_hand = (mom - mom_prev) / dt - m_club * gvec
-        radial = -(f_hand @ d.xmat[c.prox][:, 2])
+        radial = outcomes.radial_force(mom, mom_prev, dt, d.xmat, c)
         row = jnp.concatenate([jnp.stack([t]), jnp.rad2deg(q), qd, tau, s, jnp.stack([radial])])
         return (d, mom), row, q
 
