@@ -19,7 +19,7 @@ for integ in ["euler", "rk4"]:
             cfg = config.load(overrides=[f"sim.dt={dt}", f"sim.integrator='{integ}'"])
             b = model.build(cfg)
             n = int(round(0.4 / dt))
-            rows = native.trajectory(b, cfg, x, n)
+            rows, _, _ = native.trajectory(b, cfg, x, n)
             C = simulate.COL
             k = np.where(
                 (rows[:-1, C["rc_x"]] < b.ball[0])

@@ -40,7 +40,7 @@ def main(out: str = "configs/golfer_example.csv") -> None:
     s = sim.summary(x, p, simulate.Ref.none())
     assert bool(s.impact), "the true controls must reach impact"
     t_imp = float(s.at_impact[simulate.COL["t"]])
-    rows, _ = sim.trajectory(x, p)
+    rows, _, _ = sim.trajectory(x, p)
     rows = np.asarray(rows)
     c = simulate.COL
     every = int(round(1.0 / FPS / sim.dt))

@@ -10,7 +10,7 @@ import jax.numpy as jnp
 import mujoco
 import numpy as np
 
-from . import config, outcomes, plots, report, run
+from . import config, contributions, outcomes, plots, report, run
 from . import simulate as sim_mod
 
 
@@ -38,12 +38,19 @@ def skeleton_points(built, qpos: np.ndarray) -> np.ndarray:
     return pts
 
 
-def write_swing(out: Path, prob: run.Problem, x: np.ndarray, rep: dict, name: str = "") -> list[Path]:
-    """Trajectory (.npz), figures 6-9 and the strobe of one swing into `out`."""
-    out.mkdir(parents=True, exist_ok=True)
+def analyse(prob: run.Problem, x: np.ndarray) -> tuple[dict, tuple[np.ndarray, ...]]:
+    """One member's report, with where its clubhead speed came from, and its full trajectory."""
+    _, rep, _ = run.evaluate_member(prob, x)
     timing, p = prob.member(jnp.asarray(x), prob.sim.default_params)
-    rows, qpos = prob.sim.trajectory(timing, p)
-    rows, qpos = np.asarray(rows), np.asarray(qpos)
+    rows, qpos, qvel = (np.asarray(a) for a in prob.sim.trajectory(timing, p))
+    rep.update(contributions.report(prob.sim.built, rows, qpos, qvel, rep["impact_time_s"]))
+    return rep, (rows, qpos, qvel)
+
+
+def write_swing(out: Path, prob: run.Problem, traj: tuple[np.ndarray, ...], rep: dict, name: str = "") -> list[Path]:
+    """Trajectory (.npz), figures 6-9, the strobe and the speed-source figure of one swing."""
+    out.mkdir(parents=True, exist_ok=True)
+    rows, qpos, _ = traj
     t_imp = rep["impact_time_s"]
     n = len(rows) if t_imp is None else int(np.searchsorted(rows[:, 0], t_imp)) + 1
     pts = skeleton_points(prob.sim.built, qpos[:n])
@@ -58,13 +65,14 @@ def write_swing(out: Path, prob: run.Problem, x: np.ndarray, rep: dict, name: st
     )
     paths = plots.swing_figures(rows, out, t_imp)
     paths.append(plots.strobe(pts, rows[:n, 0], prob.sim.built.ball, out))
+    paths.append(plots.speed_sources(rep, out))
     return paths
 
 
 def simulate(cfg: dict, out: Path | None, as_json: bool) -> int:
     prob = run.make_problem(cfg)
     x = config_member(cfg)
-    _, rep, _ = run.evaluate_member(prob, x)
+    rep, traj = analyse(prob, x)
     if as_json:
         print(json.dumps(rep))
     else:
@@ -73,8 +81,8 @@ def simulate(cfg: dict, out: Path | None, as_json: bool) -> int:
         out.mkdir(parents=True, exist_ok=True)
         (out / "config.toml").write_text(config.to_toml(cfg))
         run.save_json(out / "summary.json", rep)
-        write_swing(out, prob, x, rep)
-        _log(f"wrote {out}/: config.toml, summary.json, trajectory.npz, fig6-9 and strobe.png")
+        write_swing(out, prob, traj, rep)
+        _log(f"wrote {out}/: config.toml, summary.json, trajectory.npz, fig6-9, strobe and speed_sources.png")
     return 0
 
 
@@ -98,7 +106,7 @@ def optimise(cfg: dict, out: Path | None, resume: bool, as_json: bool) -> int:
         )
         if polish["improved"]:
             best = polish["x"]
-    _, rep, _ = run.evaluate_member(prob, best)
+    rep, traj = analyse(prob, best)
     result = {
         "objective": cfg["optimiser"]["objective"],
         "variables": dict(zip(prob.names, map(float, best))),
@@ -119,7 +127,7 @@ def optimise(cfg: dict, out: Path | None, resume: bool, as_json: bool) -> int:
     if out is not None:
         run.write_history(out / "history.csv", res["history"])
         run.save_json(out / "best.json", result)
-        write_swing(out, prob, best, rep)
+        write_swing(out, prob, traj, rep)
         plots.convergence(res["history"], out)
         if prob.golfer is not None:
             plots.golfer_fit(prob, best, out)

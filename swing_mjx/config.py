@@ -77,24 +77,18 @@ def _schema() -> dict[str, dict[str, tuple[Any, str, Any]]]:
         "wrist_stop_damping": (2.0, "N m s/rad", _nonneg),
     }
     s["geometry"] = {
-        "hub_height": (1.40, "m", _pos),
+        # every open choice of the paper's lost figures 1-3, with its whole range (docs/model.md)
         "torso_tilt_deg": (30.0, "deg", None),
-        "shoulder_axis_tilt_deg": (50.0, "deg", lambda v: 0 < v < 90),
-        # "perpendicular": Sz perpendicular to the arm at the top and the address (its azimuth follows);
-        # "azimuth": Sz at the top has shoulder_axis_azimuth_deg and the arm a fixed angle to it
-        "shoulder_axis_mode": (
-            "perpendicular",
-            "perpendicular/azimuth",
-            lambda v: v in ("perpendicular", "azimuth"),
-        ),
-        "shoulder_axis_azimuth_deg": (-160.0, "deg from +x toward +y", None),
-        "top_arm_elevation_deg": (5.0, "deg", lambda v: -45 <= v <= 60),
+        "shoulder_axis_tilt_deg": (50.0, "deg from vertical at the top", lambda v: 0 <= v <= 180),
+        "shoulder_axis_azimuth_deg": (-120.0, "deg from +x toward +y", lambda v: -360 <= v <= 360),
+        "top_arm_elevation_deg": (5.0, "deg", lambda v: -90 <= v <= 90),
+        "top_arm_azimuth_deg": (146.0, "deg from +x toward +y", lambda v: -360 <= v <= 360),
+        "wrist_axis_deg": (0.0, "deg about the arm from Sz", lambda v: -360 <= v <= 360),
         "address_torso_deg": (90.0, "deg", None),
-        "address_arm_drop_deg": (53.0, "deg", lambda v: 20 <= v <= 80),
-        "address_arm_azimuth_deg": (0.0, "deg", lambda v: -45 <= v <= 45),
+        "address_q_arm_deg": (90.0, "deg", None),
         "arm_rotation_sign": (-1, "+1/-1", lambda v: v in (1, -1)),
-        "club_lie_deg": (56.0, "deg", lambda v: 30 <= v <= 80),
         "club_loft_deg": (10.5, "deg", lambda v: 0 <= v <= 60),
+        "ball_height": (0.03, "m", None),
         "ball_offset": ([0.0, 0.0, 0.0], "m", None),
     }
     s["initial"] = {

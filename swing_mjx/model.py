@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from . import config, geometry, outcomes, shaft
+from . import config, geometry, shaft
 
 ARM_JOINTS = ("torso", "shoulder", "arm", "wrist")
 SHAFT_JOINTS = ("s1x", "s1y", "s2x", "s2y", "s3x", "s3y")
@@ -48,7 +48,7 @@ class Built:
     mj: mujoco.MjModel
     geom: geometry.Geometry
     rigid: bool
-    ball: np.ndarray  # ball centre plane point (the clubhead point at the address)
+    ball: np.ndarray  # the ball: the clubhead point at the address, plus the offset
     head_depth: float  # distance along Club_Distal's z from its joint to the clubhead point
     face_normal: np.ndarray  # outward face normal in Club_Distal's frame
     qpos_init: np.ndarray
@@ -59,7 +59,6 @@ class Built:
     cam_up: np.ndarray
     k: np.ndarray  # shaft joint stiffness (N m/rad) per shaft joint (zeros if rigid)
     c: np.ndarray  # shaft joint damping (N m s/rad)
-    first_mode_cpm: float
 
 
 def shaft_bodies(seg: dict, rigid: bool = False) -> str:
@@ -117,7 +116,7 @@ def mjcf(cfg: dict, g: geometry.Geometry, rigid: bool) -> str:
         <joint name="arm" type="hinge" axis="0 0 {g.arm_sign}"/>
         {_inertial(seg["arm"])}
         <body name="club_proximal" pos="{_v(cp)}" quat="{_v(cq)}">
-          <joint name="wrist" type="hinge" axis="0 -1 0"/>
+          <joint name="wrist" type="hinge" axis="{_v(club.T @ g.wrist_axis)}"/>
           {_inertial(seg["club_proximal"])}
           {shaft_bodies(seg, rigid)}
         </body>
@@ -131,17 +130,6 @@ def mjcf(cfg: dict, g: geometry.Geometry, rigid: bool) -> str:
 """
 
 
-def face_normal_local(lie_deg: float, loft_deg: float) -> np.ndarray:
-    """Outward face normal in the club frame: square with `loft` when the shaft sits at `lie`."""
-    lie, loft = np.deg2rad(lie_deg), np.deg2rad(loft_deg)
-    # address frame: shaft z = (0, -cos lie, -sin lie), toe x = (0, -sin lie, cos lie), y = -x_world
-    n_world = np.array([np.cos(loft), 0.0, np.sin(loft)])
-    z = np.array([0.0, -np.cos(lie), -np.sin(lie)])
-    x = np.array([0.0, -np.sin(lie), np.cos(lie)])
-    y = np.cross(z, x)
-    return np.array([n_world @ x, n_world @ y, n_world @ z])
-
-
 def paper_q_to_qpos(q: np.ndarray, nq: int) -> np.ndarray:
     qpos = np.zeros(nq)
     qpos[:4] = q
@@ -152,30 +140,21 @@ def paper_q_to_qpos(q: np.ndarray, nq: int) -> np.ndarray:
 def build(cfg: dict) -> Built:
     """Compile the model for a config; shaft stiffness calibrated from its flex (see shaft.py)."""
     rigid = cfg["shaft"]["flex"] == "rigid"
-    g = geometry.derive(cfg["geometry"], config.segments(cfg), cfg["initial"]["q_deg"][1])
+    g = geometry.derive(cfg["geometry"], config.segments(cfg), cfg["initial"]["q_deg"])
     m = mujoco.MjModel.from_xml_string(mjcf(cfg, g, rigid))
     k = np.zeros(len(SHAFT_JOINTS))
     c = np.zeros(len(SHAFT_JOINTS))
-    f_cpm = float("inf")
     if not rigid:
-        k, c, f_cpm = shaft.calibrate(cfg)
+        k, c, _ = shaft.calibrate(cfg)
         for i, name in enumerate(SHAFT_JOINTS):
             j = m.joint(name).id
             m.jnt_stiffness[j] = k[i]
             m.dof_damping[m.jnt_dofadr[j]] = c[i]
     seg = config.segments(cfg)
-    head_depth = seg["club_distal"]["cm"][2]
-    address_q = np.deg2rad([cfg["geometry"]["address_torso_deg"], g.address_q_shoulder_deg, 90.0, 180.0])
-    d = mujoco.MjData(m)
-    d.qpos[:] = paper_q_to_qpos(address_q, m.nq)
-    mujoco.mj_kinematics(m, d)
-    distal = m.body("club_distal").id
-    ball = d.xpos[distal] + d.xmat[distal].reshape(3, 3) @ np.array([0, 0, head_depth])
-    ball = ball + np.asarray(cfg["geometry"]["ball_offset"])
     cam = cfg["camera"]
     target = np.asarray(cam["target"])
     cam_pos = np.array([target[0], target[1] - cam["distance"], cam["height"]])
-    cam_right, cam_up = outcomes.camera_axes(cam_pos, target)
+    cam_right, cam_up = geometry.camera_axes(cam_pos, target)
     q0 = np.deg2rad(cfg["initial"]["q_deg"])
     qvel = np.zeros(m.nv)
     qvel[0] = cfg["initial"]["torso_speed"]
@@ -183,16 +162,15 @@ def build(cfg: dict) -> Built:
         mj=m,
         geom=g,
         rigid=rigid,
-        ball=ball,
-        head_depth=head_depth,
-        face_normal=face_normal_local(cfg["geometry"]["club_lie_deg"], cfg["geometry"]["club_loft_deg"]),
+        ball=g.ball,
+        head_depth=seg["club_distal"]["cm"][2],
+        face_normal=g.face_normal,
         qpos_init=paper_q_to_qpos(q0, m.nq),
         qvel_init=qvel,
-        address_q=address_q,
+        address_q=np.deg2rad(g.address_q_deg),
         hosel_depth=seg["club_distal"]["length"],
         cam_right=cam_right,
         cam_up=cam_up,
         k=k,
         c=c,
-        first_mode_cpm=f_cpm,
     )

@@ -37,8 +37,11 @@ class _Law:
         return tau, ctrl
 
 
-def trajectory(built: model.Built, cfg: dict, timing: np.ndarray, n_steps: int) -> np.ndarray:
-    """Rows as in simulate.COLUMNS for one swing on the C engine."""
+def trajectory(
+    built: model.Built, cfg: dict, timing: np.ndarray, n_steps: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Rows as in simulate.COLUMNS, qpos and qvel (each row the state at t_k) of one swing on the
+    C engine."""
     m = built.mj
     d = mujoco.MjData(m)
     d.qpos[:], d.qvel[:] = built.qpos_init, built.qvel_init
@@ -51,7 +54,9 @@ def trajectory(built: model.Built, cfg: dict, timing: np.ndarray, n_steps: int) 
     mujoco.mj_forward(m, d)
     mom_prev = momentum()
     rows = np.zeros((n_steps, NS))
+    qpos, qvel = np.zeros((n_steps, m.nq)), np.zeros((n_steps, m.nv))
     for k in range(n_steps):
+        qpos[k], qvel[k] = d.qpos, d.qvel
         t, q, qd = d.time, d.qpos[:4] + WRIST_OFFSET, d.qvel[:4].copy()
         tau, ctrl = law(t, q, qd, timing)
         d.ctrl[:] = ctrl
@@ -61,7 +66,7 @@ def trajectory(built: model.Built, cfg: dict, timing: np.ndarray, n_steps: int) 
         radial = outcomes.radial_force(mom, mom_prev, m.opt.timestep, d.xmat, c)
         mom_prev = mom
         rows[k] = np.concatenate([[t], np.rad2deg(q), qd, tau, s, [radial]])
-    return rows
+    return rows, qpos, qvel
 
 
 def population_rollout(

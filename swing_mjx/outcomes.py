@@ -149,15 +149,6 @@ def radial_force(mom, mom_prev, dt: float, xmat, c: Consts):
     return -(f_hand @ xmat[c.prox][:, 2])
 
 
-def camera_axes(cam_pos: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Image right and up vectors of a camera at `cam_pos` looking at `target`."""
-    f = np.asarray(target, float) - np.asarray(cam_pos, float)
-    f /= np.linalg.norm(f)
-    right = np.cross(f, [0.0, 0.0, 1.0])
-    right /= np.linalg.norm(right)
-    return right, np.cross(right, f)
-
-
 def skeleton(xpos, xmat, c: Consts, xp=np):
     """Stick-figure points: trailing shoulder, hub, lead shoulder, wrist, club joints, r_c, toe."""
     xmat = xmat.reshape(xmat.shape[:-1] + (3, 3)) if xmat.shape[-1] == 9 else xmat

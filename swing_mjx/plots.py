@@ -109,6 +109,39 @@ def strobe(points: np.ndarray, times: np.ndarray, ball: np.ndarray, out: Path, e
     return _save(fig, out / "strobe.png")
 
 
+def speed_sources(rep: dict, out: Path) -> Path:
+    """Clubhead velocity at impact split by source, and each generator's work up to impact."""
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4.5), gridspec_kw={"width_ratios": [3, 2]})
+    split = rep.get("velocity_contribution_mps")
+    ax = axs[0]
+    if split:
+        names = list(split)
+        vals = np.array([split[k] for k in names])
+        w = 0.26
+        for i, lab in enumerate(("Gx", "Gy", "Gz")):
+            ax.bar(np.arange(len(names)) + (i - 1) * w, vals[:, i], w, label=lab)
+        total = rep["clubhead_velocity_mps"]
+        ax.set_xticks(range(len(names)), names)
+        ax.set_title(
+            "Clubhead velocity at impact by source (sum: Gx {:.1f}, Gy {:.1f}, Gz {:.1f} m/s)".format(*total),
+            fontsize=9,
+        )
+        ax.legend(fontsize=8)
+    else:
+        ax.text(0.5, 0.5, "no impact: no split", ha="center", transform=ax.transAxes)
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set_ylabel("velocity (m/s)")
+    ax.grid(alpha=0.3, axis="y")
+    work = rep["generator_work_j"]
+    axs[1].bar(range(len(work)), list(work.values()), color="0.5")
+    axs[1].set_xticks(range(len(work)), [f"M_{k.capitalize()}" for k in work])
+    axs[1].axhline(0, color="k", lw=0.5)
+    axs[1].set_ylabel("work up to impact (J)")
+    axs[1].set_title("Work of each torque generator", fontsize=9)
+    axs[1].grid(alpha=0.3, axis="y")
+    return _save(fig, out / "speed_sources.png")
+
+
 def convergence(hist: np.ndarray, out: Path) -> Path:
     """hist columns: generation, best, mean, worst (finite members)."""
     fig, ax = plt.subplots(figsize=(7, 4))
@@ -170,7 +203,7 @@ def golfer_fit(prob, x: np.ndarray, out: Path) -> Path:
 
     g = prob.golfer
     timing, p = prob.member(jnp.asarray(x), prob.sim.default_params)
-    rows, _ = prob.sim.trajectory(timing, p)
+    rows, _, _ = prob.sim.trajectory(timing, p)
     r = _upto(np.asarray(rows), g.t_end)
     fig, ax = plt.subplots(figsize=(7, 5))
     for k, (key, lab) in enumerate((("ang_torso", "torso"), ("ang_arm", "arm"), ("ang_club", "club"))):

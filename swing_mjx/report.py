@@ -61,6 +61,17 @@ def format_report(r: dict) -> str:
         f"face angle {r['face_angle_deg']:.1f} deg (open +), dynamic loft {r['dynamic_loft_deg']:.1f} deg, "
         f"radial wrist force {r['radial_wrist_force_at_impact_n']:.0f} N",
     ]
+    split = r.get("velocity_contribution_mps")
+    if split:
+        lines.append(
+            "speed sources      "
+            + "  ".join(f"{k} ({v[0]:.1f}, {v[1]:.1f}, {v[2]:.1f})" for k, v in split.items())
+            + " m/s"
+        )
+    if "generator_work_j" in r:
+        lines.append(
+            "generator work     " + "  ".join(f"{k} {w:.0f}" for k, w in r["generator_work_j"].items()) + " J"
+        )
     if "fitness" in r:
         lines.append(
             f"fitness {r['fitness']:.2f} m/s; penalties "

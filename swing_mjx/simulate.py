@@ -255,17 +255,18 @@ def make(built: model.Built, cfg: dict) -> Simulator:
             n_ref=acc["n"],
         )
 
-    def trajectory(timing: jax.Array, p: Params) -> tuple[jax.Array, jax.Array]:
-        """Every step of one swing: samples (n_steps, NS) and qpos (n_steps, nq)."""
+    def trajectory(timing: jax.Array, p: Params) -> tuple[jax.Array, jax.Array, jax.Array]:
+        """Every step of one swing: samples (n_steps, NS), qpos (n_steps, nq), qvel (n_steps, nv),
+        each row the state at t_k = k dt."""
         mxp = with_params(p)
 
         def body(state, _):
-            q_all = state[0].qpos
+            q_all, v_all = state[0].qpos, state[0].qvel
             state, row, _ = one_step(mxp, timing, p, state)
-            return state, (row, q_all)
+            return state, (row, q_all, v_all)
 
-        _, (rows, qs) = jax.lax.scan(body, init(mxp), None, length=n_steps)
-        return rows, qs
+        _, (rows, qs, vs) = jax.lax.scan(body, init(mxp), None, length=n_steps)
+        return rows, qs, vs
 
     summary_j = jax.jit(summary)
     batch = jax.jit(jax.vmap(summary, in_axes=(0, 0, None)))

@@ -116,7 +116,7 @@ def run_sweep(cfg: dict, out: Path | None, quick: bool, log: Callable[[str], Non
         rep = report.swing_report(s_i)
         _, cpm, fcpm = params[f]
         fixed_rows.append(_row(f, cpm, fcpm, np.asarray(params[f][0].stiffness), "fixed", np.nan, rep))
-        tr, _ = prob.sim.trajectory(jnp.asarray(x_fixed[:8]), params[f][0])
+        tr, _, _ = prob.sim.trajectory(jnp.asarray(x_fixed[:8]), params[f][0])
         curves[f] = (np.asarray(tr), rep["impact_time_s"])
     table = rows + fixed_rows
     for r in table:

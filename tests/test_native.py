@@ -13,7 +13,7 @@ def test_population_rollout_matches_single_swing_loop(built, cfg):
     final = native.population_rollout(built, cfg, x, n, threads=2)
     nq = built.mj.nq
     for i in range(2):
-        rows = native.trajectory(built, cfg, x[i], n + 1)
+        rows, _, _ = native.trajectory(built, cfg, x[i], n + 1)
         # the trajectory's row k holds the state at the start of step k: row n is after n steps
         q = np.deg2rad(rows[n, 1:5]) - np.array([0, 0, 0, np.pi])
         assert np.allclose(final[i, 1 : 1 + 4], q, atol=1e-9)

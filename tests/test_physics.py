@@ -11,8 +11,8 @@ from swing_mjx import config, model, native, simulate
 @pytest.fixture(scope="module")
 def both(sim, built, cfg):
     tv = simulate.timing_vector(cfg)
-    rows, _ = sim.trajectory(jnp.asarray(tv), sim.default_params)
-    ref = native.trajectory(built, cfg, tv, sim.n_steps)
+    rows, _, _ = sim.trajectory(jnp.asarray(tv), sim.default_params)
+    ref, _, _ = native.trajectory(built, cfg, tv, sim.n_steps)
     return np.asarray(rows), ref
 
 
