@@ -24,7 +24,7 @@ def main() -> None:
     m, d, c = b.mj, mujoco.MjData(b.mj), outcomes.consts_from(b)
     poses = {
         "top (0, 20, 0, 70)": np.deg2rad(cfg["initial"]["q_deg"]),
-        f"address (90, {np.rad2deg(b.address_q[1]):.0f}, 90, 180)": b.address_q,
+        "address ({:.0f}, {:.0f}, {:.0f}, {:.0f})".format(*np.rad2deg(b.address_q)): b.address_q,
     }
     fig, axs = plt.subplots(1, 3, figsize=(15, 5.5))
     views = [
@@ -40,7 +40,15 @@ def main() -> None:
         print(
             f"{name}: clubhead {np.round(p[7], 3)}, wrist {np.round(p[3], 3)}, swing plane {s['plane']:.1f} deg"
         )
+        # Sz (dashed, from the lead shoulder) and the wrist axis (dotted, from the wrist), 0.25 m long
+        jnt = {
+            n: d.xmat[m.joint(n).bodyid[0]].reshape(3, 3) @ m.jnt_axis[m.joint(n).id]
+            for n in ("shoulder", "wrist")
+        }
         for ax, (i, j, title) in zip(axs, views):
+            for n, start, style in (("shoulder", p[2], "--"), ("wrist", p[3], ":")):
+                end = start + 0.25 * jnt[n]
+                ax.plot([start[i], end[i]], [start[j], end[j]], style, color=col, lw=1.5)
             ax.plot(p[:3, i], p[:3, j], "-o", color="0.3", lw=3)
             ax.plot(p[2:4, i], p[2:4, j], "-o", color=col, lw=3, label=name if ax is axs[0] else None)
             ax.plot(p[3:8, i], p[3:8, j], "-", color=col, lw=1.5)
@@ -54,7 +62,8 @@ def main() -> None:
         ax.grid(alpha=0.3)
     axs[0].legend(fontsize=8, loc="lower left")
     fig.suptitle(
-        "Model poses: torso (grey), lead arm (colour), club (thin), clubhead and toe (black), ball (orange), Tz (dotted)"
+        "Model poses: torso (grey), lead arm (colour), club (thin), clubhead and toe (black), ball (orange),\n"
+        "Tz (black dotted), Sz from the lead shoulder (dashed), wrist axis from the wrist (dotted)"
     )
     fig.tight_layout()
     fig.savefig("docs/poses.png", dpi=80)

@@ -9,6 +9,7 @@ RMSE of the fitted model against the filtered, polynomial-fitted curves should b
 Usage: python experiments/make_example_golfer.py [OUT.csv]
 """
 
+import dataclasses
 import sys
 
 import jax.numpy as jnp
@@ -31,11 +32,10 @@ def main(out: str = "configs/golfer_example.csv") -> None:
     b = model.build(cfg)
     sim = simulate.make(b, cfg)
     x = jnp.asarray(TRUE["onset"] + TRUE["duration"])
-    p = simulate.Params(
-        jnp.asarray(TRUE["tm_scale"]),
-        jnp.asarray(TRUE["omega_scale"]),
-        sim.default_params.stiffness,
-        sim.default_params.damping,
+    p = dataclasses.replace(
+        sim.default_params,
+        tm_scale=jnp.asarray(TRUE["tm_scale"]),
+        omega_scale=jnp.asarray(TRUE["omega_scale"]),
     )
     s = sim.summary(x, p, simulate.Ref.none())
     assert bool(s.impact), "the true controls must reach impact"

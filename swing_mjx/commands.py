@@ -47,7 +47,9 @@ def analyse(prob: run.Problem, x: np.ndarray) -> tuple[dict, tuple[np.ndarray, .
     return rep, (rows, qpos, qvel)
 
 
-def write_swing(out: Path, prob: run.Problem, traj: tuple[np.ndarray, ...], rep: dict, name: str = "") -> list[Path]:
+def write_swing(
+    out: Path, prob: run.Problem, traj: tuple[np.ndarray, ...], rep: dict, name: str = ""
+) -> list[Path]:
     """Trajectory (.npz), figures 6-9, the strobe and the speed-source figure of one swing."""
     out.mkdir(parents=True, exist_ok=True)
     rows, qpos, _ = traj

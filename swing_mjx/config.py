@@ -79,7 +79,8 @@ def _schema() -> dict[str, dict[str, tuple[Any, str, Any]]]:
     s["geometry"] = {
         # every open choice of the paper's lost figures 1-3, with its whole range (docs/model.md)
         "torso_tilt_deg": (30.0, "deg", None),
-        "shoulder_axis_tilt_deg": (50.0, "deg from vertical at the top", lambda v: 0 <= v <= 180),
+        "shoulder_axis_pose": ("top", "top/address", lambda v: v in ("top", "address")),
+        "shoulder_axis_tilt_deg": (50.0, "deg from vertical", lambda v: 0 <= v <= 180),
         "shoulder_axis_azimuth_deg": (-120.0, "deg from +x toward +y", lambda v: -360 <= v <= 360),
         "top_arm_elevation_deg": (5.0, "deg", lambda v: -90 <= v <= 90),
         "top_arm_azimuth_deg": (146.0, "deg from +x toward +y", lambda v: -360 <= v <= 360),

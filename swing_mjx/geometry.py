@@ -7,9 +7,11 @@ own long axis (`Q_Arm = 0` at the top, about 90 deg at a normal address); the wr
 ulnar/radial deviation axis perpendicular to the arm. Every open choice is one config key with its
 whole range, and no choice is flipped behind the user's back (see docs/model.md):
 
-* `Sz` at the top: `shoulder_axis_tilt_deg` from vertical (0-180, so it may point down) and
-  `shoulder_axis_azimuth_deg` (from +x toward +y). Positive `Q_Shoulder` is the right-hand
-  rotation about `Sz` as given;
+* `Sz`: `shoulder_axis_tilt_deg` from vertical (0-180, so it may point down) and
+  `shoulder_axis_azimuth_deg` (from +x toward +y), in the pose `shoulder_axis_pose` names: "top"
+  (the initial configuration) or "address" (the torso at `address_torso_deg`, where `Sz` is the
+  normal of the arm's swing plane). Positive `Q_Shoulder` is the right-hand rotation about `Sz` as
+  given;
 * the lead arm at the top: `top_arm_elevation_deg`, `top_arm_azimuth_deg`. The arm keeps the angle
   to `Sz` it has at the top (it moves on a cone about `Sz`; 90 deg is the paper's "moved in the
   adduction-abduction plane");
@@ -83,17 +85,31 @@ def camera_axes(cam_pos: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np
     return right, np.cross(right, f)
 
 
+def torso_axis(g: dict) -> np.ndarray:
+    tilt = np.deg2rad(g["torso_tilt_deg"])
+    return np.array([0.0, -np.sin(tilt), np.cos(tilt)])
+
+
+def shoulder_axis_at_top(g: dict) -> np.ndarray:
+    """`Sz` in the initial configuration (Q_Torso = 0), from the config's tilt, azimuth and pose."""
+    sz = direction(90.0 - g["shoulder_axis_tilt_deg"], g["shoulder_axis_azimuth_deg"])
+    if g["shoulder_axis_pose"] == "address":
+        sz = rot(torso_axis(g), np.deg2rad(g["address_torso_deg"])).T @ sz  # the torso-fixed axis, at the top
+    return sz
+
+
 def derive(g: dict, segments: dict, q_top_deg: list[float]) -> Geometry:
     """Solve the geometry from the config's [geometry] choices and the top pose (deg)."""
-    tilt = np.deg2rad(g["torso_tilt_deg"])
-    tz = np.array([0.0, -np.sin(tilt), np.cos(tilt)])
+    tz = torso_axis(g)
     half = segments["torso"]["length"] / 2
     arm_len = segments["arm"]["length"]
     reach = arm_len + sum(segments[b]["length"] for b in ("club_proximal", "club_mid1", "club_mid2"))
     reach += segments["club_distal"]["cm"][2]  # shoulder -> clubhead point, wrist straight
     q_s_top = np.deg2rad(q_top_deg[1])
 
-    sz = direction(90.0 - g["shoulder_axis_tilt_deg"], g["shoulder_axis_azimuth_deg"])
+    q_t_a, q_a_a = np.deg2rad(g["address_torso_deg"]), np.deg2rad(g["address_q_arm_deg"])
+    r_t = rot(tz, q_t_a)
+    sz = shoulder_axis_at_top(g)
     a_top = direction(g["top_arm_elevation_deg"], g["top_arm_azimuth_deg"])
     perp = sz - (a_top @ sz) * a_top
     if np.linalg.norm(perp) < 1e-6:
@@ -103,8 +119,6 @@ def derive(g: dict, segments: dict, q_top_deg: list[float]) -> Geometry:
     w0 = rot(sz, -q_s_top) @ w_top
 
     # Address: torso turned, arm rolled, wrist straight; Q_Shoulder where the arm points lowest.
-    q_t_a, q_a_a = np.deg2rad(g["address_torso_deg"]), np.deg2rad(g["address_q_arm_deg"])
-    r_t = rot(tz, q_t_a)
     grid = np.deg2rad(np.arange(0.0, 360.0, 0.25))
     z = np.array([(r_t @ rot(sz, q) @ arm0)[2] for q in grid])
     q_s_a = float(grid[np.argmin(z)])

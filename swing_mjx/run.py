@@ -11,6 +11,7 @@ checkpoint to the same result as an uninterrupted run (each generation's key is
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import os
 import sys
@@ -60,19 +61,16 @@ def make_problem(cfg: dict, sim: simulate.Simulator | None = None) -> Problem:
     if objective == "validate":
         golfer = kinematics.from_config(cfg)
         ref = simulate.Ref(coef=jnp.asarray(golfer.coef), t_end=jnp.asarray(golfer.t_end))
-    ball = jnp.asarray(sim.built.ball)
     pen = cfg["penalty"]
 
     def member(x, base: simulate.Params):
         """Timing and per-member Params; the shaft (and, for speed runs, the scales) from `base`."""
         p = simulate.broadcast(base, x.shape[:-1])
         if objective == "validate":
-            p = simulate.Params(
-                tm_scale=x[..., 8], omega_scale=x[..., 9], stiffness=p.stiffness, damping=p.damping
-            )
+            p = dataclasses.replace(p, tm_scale=x[..., 8], omega_scale=x[..., 9])
         return x[..., :8], p
 
-    def fitness(s: simulate.Summary):
+    def fitness(s: simulate.Summary, ball: jax.Array):
         f_speed, pens = objectives.speed_fitness(s, ball, pen)
         gx = jnp.where(s.impact, s.at_impact[simulate.COL["v_x"]], 0.0)
         if objective == "validate":
@@ -84,7 +82,7 @@ def make_problem(cfg: dict, sim: simulate.Simulator | None = None) -> Problem:
     def evaluate(x, base: simulate.Params):
         timing, p = member(x, base)
         s = jax.vmap(sim.summary_fn, in_axes=(0, 0, None))(timing, p, ref)
-        return jax.vmap(fitness)(s)
+        return jax.vmap(fitness)(s, jax.vmap(sim.ball_of)(p))
 
     return Problem(
         cfg=cfg,
@@ -276,7 +274,7 @@ def evaluate_member(
     """Full report of one member (its summary, report dict and fitness)."""
     timing, p = prob.member(jnp.asarray(x), prob.sim.default_params if base is None else base)
     s = prob.sim.summary(timing, p, prob.ref)
-    f, pens = objectives.speed_fitness(s, jnp.asarray(prob.sim.built.ball), prob.cfg["penalty"])
+    f, pens = objectives.speed_fitness(s, prob.sim.ball_of(p), prob.cfg["penalty"])
     r = report.swing_report(s, float(f), {k: float(v) for k, v in pens.items()})
     if prob.cfg["optimiser"]["objective"] == "validate":
         rmse = np.sqrt(np.asarray(s.sse) / max(int(s.n_ref), 1))

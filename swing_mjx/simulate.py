@@ -16,6 +16,7 @@ the sample of step k is the state at `t_k = k dt` (MuJoCo's kinematics at the st
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -42,6 +43,32 @@ NS = len(COLUMNS)
 
 @jax.tree_util.register_dataclass
 @dataclass(frozen=True)
+class GeometryParams:
+    """One reading of the open geometry as traced MJX model fields, so many readings of the same
+    model structure run in one compiled function (`readings.py`)."""
+
+    body_pos: jax.Array  # (nbody, 3)
+    body_quat: jax.Array  # (nbody, 4)
+    jnt_axis: jax.Array  # (njnt, 3)
+    ball: jax.Array  # (3,)
+    hub_z: jax.Array  # ()
+    face_normal: jax.Array  # (3,) in Club_Distal's frame
+
+    @staticmethod
+    def from_built(built: model.Built) -> GeometryParams:
+        m = built.mj
+        return GeometryParams(
+            body_pos=jnp.asarray(m.body_pos),
+            body_quat=jnp.asarray(m.body_quat),
+            jnt_axis=jnp.asarray(m.jnt_axis),
+            ball=jnp.asarray(built.ball),
+            hub_z=jnp.asarray(float(built.geom.hub[2])),
+            face_normal=jnp.asarray(built.face_normal),
+        )
+
+
+@jax.tree_util.register_dataclass
+@dataclass(frozen=True)
 class Params:
     """Traced numeric settings: sweep them with vmap, no recompilation."""
 
@@ -49,6 +76,7 @@ class Params:
     omega_scale: jax.Array
     stiffness: jax.Array  # (6,) shaft joints, N m/rad
     damping: jax.Array  # (6,) shaft joints, N m s/rad
+    geometry: GeometryParams | None = None  # None: the built model's own (constants, faster to compile)
 
 
 @jax.tree_util.register_dataclass
@@ -76,6 +104,7 @@ class Summary:
     lead_min: jax.Array  # most lag (negative)
     plane_max: jax.Array
     torque_peak: jax.Array  # (4,)
+    q_min: jax.Array  # (4,) smallest paper angles up to impact (deg)
     range_excess_deg: jax.Array  # worst excursion beyond the human range
     chest_violation: jax.Array  # m by which the wrist came closer to the chest than allowed
     rc_x_max: jax.Array
@@ -96,6 +125,7 @@ class Simulator:
     summary_fn: Callable  # the same, not jit-compiled, to compose into larger jitted functions
     trajectory: Callable
     default_params: Params
+    ball_of: Callable  # Params -> the ball's position (m) they imply
 
 
 def default_params(built: model.Built, cfg: dict) -> Params:
@@ -122,11 +152,10 @@ def make(built: model.Built, cfg: dict) -> Simulator:
     m = built.mj
     mx = mjx.put_model(m)
     c = outcomes.consts_from(built)
+    own_geometry = GeometryParams.from_built(built)
     mp = muscles.MuscleParams.from_config(cfg)
     dt = float(m.opt.timestep)
     n_steps = int(round(cfg["sim"]["horizon"] / dt))
-    ball = jnp.asarray(built.ball)
-    hub_z = float(built.geom.hub[2])
     pen = cfg["penalty"]
     q_lo = jnp.deg2rad(jnp.asarray(pen["q_min_deg"]))
     q_hi = jnp.deg2rad(jnp.asarray(pen["q_max_deg"]))
@@ -143,10 +172,15 @@ def make(built: model.Built, cfg: dict) -> Simulator:
         pas["wrist_stop_damping"],
     )
 
+    def geometry_of(p: Params) -> GeometryParams:
+        return own_geometry if p.geometry is None else p.geometry
+
     def with_params(p: Params) -> mjx.Model:
+        g = p.geometry
+        mxg = mx if g is None else mx.replace(body_pos=g.body_pos, body_quat=g.body_quat, jnt_axis=g.jnt_axis)
         if built.rigid:
-            return mx
-        return mx.replace(
+            return mxg
+        return mxg.replace(
             jnt_stiffness=mx.jnt_stiffness.at[shaft_jnt].set(p.stiffness),
             dof_damping=mx.dof_damping.at[shaft_dof].set(p.damping),
         )
@@ -155,12 +189,13 @@ def make(built: model.Built, cfg: dict) -> Simulator:
         return outcomes.club_momentum(d.cvel, d.xipos, d.subtree_com, c)
 
     def one_step(mxp, timing, p: Params, carry):
+        cs = dataclasses.replace(c, face_normal=geometry_of(p).face_normal)
         d, mom_prev = carry
         t, q, qd = d.time, d.qpos[:4] + offset, d.qvel[:4]
         tau = muscles.torque(t, qd, timing[:4], timing[4:], mp, p.tm_scale, p.omega_scale)
         stop = muscles.wrist_stop(q[3], qd[3], *stop_args)
         d = mjx.step(mxp, d.replace(ctrl=tau.at[3].add(stop)))
-        s = outcomes.sample(d.xpos, d.xmat, d.cvel, d.subtree_com, c)
+        s = outcomes.sample(d.xpos, d.xmat, d.cvel, d.subtree_com, cs)
         mom = club_momentum(d)
         radial = outcomes.radial_force(mom, mom_prev, dt, d.xmat, c)
         row = jnp.concatenate([jnp.stack([t]), jnp.rad2deg(q), qd, tau, s, jnp.stack([radial])])
@@ -175,6 +210,7 @@ def make(built: model.Built, cfg: dict) -> Simulator:
 
     def summary(timing: jax.Array, p: Params, ref: Ref) -> Summary:
         mxp = with_params(p)
+        ball, hub_z = geometry_of(p).ball, geometry_of(p).hub_z
         I = COL  # noqa: E741 (short: used on every line below)
 
         def body(carry, _):
@@ -205,6 +241,7 @@ def make(built: model.Built, cfg: dict) -> Simulator:
                 "tpk": jnp.where(
                     before, jnp.maximum(acc["tpk"], row[I["tau_torso"] : I["tau_wrist"] + 1]), acc["tpk"]
                 ),
+                "qmin": jnp.where(before, jnp.minimum(acc["qmin"], jnp.rad2deg(q)), acc["qmin"]),
                 "exc": jnp.where(before, jnp.maximum(acc["exc"], jnp.rad2deg(exc)), acc["exc"]),
                 "chest": jnp.where(
                     before, jnp.maximum(acc["chest"], clearance - row[I["chest_gap"]]), acc["chest"]
@@ -229,6 +266,7 @@ def make(built: model.Built, cfg: dict) -> Simulator:
             "lead_min": big,
             "plane_max": -big,
             "tpk": jnp.zeros(4),
+            "qmin": jnp.full(4, big),
             "exc": jnp.asarray(0.0),
             "chest": -big,
             "xmax": -big,
@@ -246,6 +284,7 @@ def make(built: model.Built, cfg: dict) -> Simulator:
             lead_min=acc["lead_min"],
             plane_max=acc["plane_max"],
             torque_peak=acc["tpk"],
+            q_min=acc["qmin"],
             range_excess_deg=acc["exc"],
             chest_violation=jnp.maximum(acc["chest"], 0.0),
             rc_x_max=acc["xmax"],
@@ -268,6 +307,9 @@ def make(built: model.Built, cfg: dict) -> Simulator:
         _, (rows, qs, vs) = jax.lax.scan(body, init(mxp), None, length=n_steps)
         return rows, qs, vs
 
+    def ball_of(p: Params) -> jax.Array:
+        return geometry_of(p).ball
+
     summary_j = jax.jit(summary)
     batch = jax.jit(jax.vmap(summary, in_axes=(0, 0, None)))
     return Simulator(
@@ -280,4 +322,5 @@ def make(built: model.Built, cfg: dict) -> Simulator:
         summary_fn=summary,
         trajectory=jax.jit(trajectory),
         default_params=default_params(built, cfg),
+        ball_of=ball_of,
     )

@@ -9,6 +9,7 @@ single `vmap`. A rigid club has no shaft joints, so it is its own (second) model
 from __future__ import annotations
 
 import csv
+import dataclasses
 from collections.abc import Callable
 from pathlib import Path
 
@@ -24,7 +25,7 @@ def flex_params(cfg: dict, flex: str, base: simulate.Params) -> tuple[simulate.P
     c = config.merge(cfg, {"shaft": {"flex": flex}})
     k, d, f = shaft.calibrate(c)
     return (
-        simulate.Params(base.tm_scale, base.omega_scale, jnp.asarray(k), jnp.asarray(d)),
+        dataclasses.replace(base, stiffness=jnp.asarray(k), damping=jnp.asarray(d)),
         shaft.target_cpm(c),
         f,
     )

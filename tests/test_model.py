@@ -4,7 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from swing_mjx import model, outcomes, shaft
+from swing_mjx import config, geometry, model, outcomes, shaft
 
 
 def pose(built, q_deg, shaft_q=None):
@@ -19,31 +19,70 @@ def pose(built, q_deg, shaft_q=None):
     return d, dict(zip(outcomes.FIELDS, s)), outcomes.skeleton(d.xpos, d.xmat, c)
 
 
-def test_axes_follow_the_paper(built):
-    g = built.geom
+def test_axes_follow_the_config(built, cfg):
+    g, gc = built.geom, cfg["geometry"]
     assert np.degrees(np.arccos(g.tz[2])) == pytest.approx(30.0)
     assert g.tz[1] < 0  # tilted toward the ball
-    assert np.degrees(np.arccos(g.sz[2])) == pytest.approx(50.0, abs=1e-6)
-    assert abs(g.sz @ g.arm_dir) < 1e-9  # arm perpendicular to Sz
+    assert np.degrees(np.arccos(g.sz[2])) == pytest.approx(gc["shoulder_axis_tilt_deg"], abs=1e-9)
+    assert np.degrees(np.arctan2(g.sz[1], g.sz[0])) == pytest.approx(
+        (gc["shoulder_axis_azimuth_deg"] + 180) % 360 - 180, abs=1e-9
+    )
     assert np.linalg.norm(g.shoulder - g.hub) == pytest.approx(0.20)
-    assert 1.35 <= g.hub[2] <= 1.45
+    assert abs(g.wrist_axis @ g.arm_dir) < 1e-12  # the wrist hinge is perpendicular to the arm
+    # the joints in the compiled model are the configured axes, not flipped
+    m, d = built.mj, mujoco.MjData(built.mj)
+    mujoco.mj_kinematics(m, d)
+    for name, axis in (("shoulder", g.sz), ("wrist", g.wrist_axis), ("arm", g.arm_sign * g.arm_dir)):
+        j = m.joint(name)
+        world = d.xmat[j.bodyid[0]].reshape(3, 3) @ m.jnt_axis[j.id]
+        assert np.allclose(world, axis, atol=1e-9), name
 
 
-def test_top_of_backswing_is_recognisable(built, cfg):
+def test_top_of_backswing_is_the_configured_pose(built, cfg):
+    g, gc = built.geom, cfg["geometry"]
     _, s, p = pose(built, cfg["initial"]["q_deg"])
     trail, hub, lead, wrist, rc = p[0], p[1], p[2], p[3], p[8]
     assert lead[1] < hub[1] and trail[1] > hub[1]  # shoulders turned: lead toward the ball
-    assert wrist[0] < trail[0] - 0.3  # hands well behind the trailing shoulder (away from target)
-    assert wrist[2] > lead[2]  # hands above the lead shoulder
-    assert rc[2] > wrist[2] + 0.3  # club cocked up above the hands
-    assert rc[0] > wrist[0]  # pointing back toward the target
+    arm = (wrist - lead) / np.linalg.norm(wrist - lead)
+    assert arm == pytest.approx(
+        geometry.direction(gc["top_arm_elevation_deg"], gc["top_arm_azimuth_deg"]), abs=1e-9
+    )
+    club = (rc - wrist) / np.linalg.norm(rc - wrist)
+    assert np.degrees(np.arccos(-arm @ club)) == pytest.approx(cfg["initial"]["q_deg"][3], abs=1e-6)
+    assert club == pytest.approx(geometry.club_at_top(g, cfg["initial"]["q_deg"]), abs=1e-9)
+
+
+def test_wrist_axis_reading_by_hand():
+    """wrist_axis_deg = 0 puts the wrist hinge along Sz's part perpendicular to the arm at the top;
+    90 turns it a right angle about the arm; 180 is the same line the other way (no hidden flip)."""
+    seg = config.segments(config.defaults())
+    gc = config.defaults()["geometry"]
+    q0 = config.defaults()["initial"]["q_deg"]
+    r_top = geometry.rot
+    ws = {}
+    for a in (0.0, 90.0, 180.0):
+        g = geometry.derive(gc | {"wrist_axis_deg": a}, seg, q0)
+        r = r_top(g.sz, np.deg2rad(q0[1]))
+        ws[a], arm = r @ g.wrist_axis, r @ g.arm_dir
+    perp = g.sz - (g.sz @ arm) * arm
+    assert ws[0.0] == pytest.approx(perp / np.linalg.norm(perp), abs=1e-9)
+    assert ws[90.0] @ ws[0.0] == pytest.approx(0.0, abs=1e-9)
+    assert np.cross(ws[0.0], ws[90.0]) == pytest.approx(arm, abs=1e-9)
+    assert ws[180.0] == pytest.approx(-ws[0.0], abs=1e-9)
+
+
+def test_address_is_the_lowest_point_of_the_arc(built, cfg):
+    q = np.rad2deg(built.address_q)
+    z = [pose(built, q + [0, dq, 0, 0])[1]["rc_z"] for dq in (-2.0, 0.0, 2.0)]
+    assert z[1] < z[0] and z[1] < z[2]
+    assert z[1] == pytest.approx(cfg["geometry"]["ball_height"], abs=1e-9)
+    assert q[2] == pytest.approx(cfg["geometry"]["address_q_arm_deg"])
 
 
 def test_address_pose_puts_the_head_at_the_ball_square(built):
     q = np.rad2deg(built.address_q)
     d, s, p = pose(built, q)
     assert np.allclose([s["rc_x"], s["rc_y"], s["rc_z"]], built.ball, atol=1e-9)
-    assert 0.0 < built.ball[2] < 0.06  # near the ground
     assert s["face"] == pytest.approx(0.0, abs=1.0)
     assert s["loft"] == pytest.approx(10.5, abs=1.0)
     assert s["toe"] == pytest.approx(0.0, abs=1e-9) and s["lead"] == pytest.approx(0.0, abs=1e-9)
@@ -53,10 +92,12 @@ def test_address_pose_puts_the_head_at_the_ball_square(built):
 
 
 def test_swing_plane_by_hand(built):
-    """At the address the plane holds the shoulder line (+x) and the arm, which drops 53 deg
-    toward the ball: its y-z trace is 180 - 53 = 127 deg from -y."""
-    _, s, _ = pose(built, np.rad2deg(built.address_q))
-    assert s["plane"] == pytest.approx(180.0 - 53.0, abs=1e-4)
+    """At a square address the plane holds the shoulder line (+x) and the arm: its y-z trace is
+    180 deg minus the arm's angle below horizontal in the y-z plane, from -y."""
+    d, s, p = pose(built, np.rad2deg(built.address_q))
+    arm = p[3] - p[2]
+    drop = np.degrees(np.arctan2(-arm[2], -arm[1]))
+    assert s["plane"] == pytest.approx(180.0 - drop, abs=1e-4)
 
 
 def test_shaft_deflection_by_hand(built):
@@ -76,7 +117,7 @@ def test_shaft_deflection_by_hand(built):
 
 
 def test_camera_axes():
-    right, up = outcomes.camera_axes(np.array([0.0, -5.1, 5.5]), np.array([0.0, 0.0, 0.0]))
+    right, up = geometry.camera_axes(np.array([0.0, -5.1, 5.5]), np.array([0.0, 0.0, 0.0]))
     assert np.allclose(right, [1, 0, 0])
     assert up[2] > 0 and abs(up @ right) < 1e-12
 

@@ -1,0 +1,176 @@
+"""Many readings of the open geometry at once, each re-optimised and scored against the paper.
+
+The paper's lost figures 1-3 leave the geometry open (geometry.py lists the choices). A *reading*
+is one set of those choices. Readings share the model's structure (bodies, joints, masses), so each
+one is a `GeometryParams` (body frames, joint axes, ball) traced through one compiled simulation,
+and the GA runs on every reading's population side by side: `vmap` over readings of the GA's
+`ask`/`tell` and of the population's evaluation.
+
+Each reading's optimum is then held against the targets drawn from MacKenzie & Sprigings (2009)
+and its sequel (`TARGETS`): how the clubhead speed is made, not only how large it is. `score` is
+the sum of each target's shortfall in its own unit scale, 0 when every target is met.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from . import config, contributions, model, native, objectives, optimiser, report, run, simulate
+
+
+@dataclass(frozen=True)
+class Target:
+    name: str
+    lo: float
+    hi: float
+    scale: float  # shortfall of one scale unit costs 1 in the score
+    unit: str
+
+
+# From the paper's optimised swing and its sequel on shaft stiffness (see docs/readings.md).
+TARGETS = (
+    Target("gx_mps", 38.0, 46.0, 1.0, "m/s"),
+    Target("gy_mps", -np.inf, 0.0, 1.0, "m/s"),
+    Target("gz_mps", 0.0, np.inf, 1.0, "m/s"),
+    Target("shaft_share", -np.inf, 0.15, 0.05, "of Gx"),
+    Target("toe_max_cm", -np.inf, 15.0, 2.0, "cm"),
+    Target("lag_min_cm", -8.0, np.inf, 2.0, "cm"),
+    Target("lead_at_impact_cm", 0.0, 8.0, 2.0, "cm"),
+    Target("torque_torso_nm", 100.0, 170.0, 10.0, "N m"),
+    Target("torque_shoulder_nm", 60.0, 110.0, 10.0, "N m"),
+    Target("onset_inversion_s", -np.inf, 0.0, 0.01, "s"),
+    Target("plane_max_deg", 150.0, 175.0, 2.0, "deg"),
+    Target("plane_at_impact_deg", 120.0, 140.0, 2.0, "deg"),
+    Target("wrist_min_deg", 40.0, np.inf, 5.0, "deg"),
+    Target("penalty_mps", -np.inf, 0.5, 1.0, "m/s"),
+)
+
+
+def measures(result: dict) -> dict[str, float]:
+    """The targets' quantities from an optimised member's `best.json`-style result."""
+    r = result["report"]
+    x = result["variables"]
+    nan = float("nan")
+    if not r["impact"]:
+        return {t.name: nan for t in TARGETS}
+    v = r["clubhead_velocity_mps"]
+    split = r.get("velocity_contribution_mps") or {}
+    d = r["shaft_deflection_cm"]
+    on = [x[f"onset_{j}"] for j in model.ARM_JOINTS]
+    inversion = max(on[0] - on[1], 0.0) + max(on[1] - min(on[2], on[3]), 0.0)
+    return {
+        "gx_mps": v[0],
+        "gy_mps": v[1],
+        "gz_mps": v[2],
+        "shaft_share": split["shaft"][0] / v[0] if split and v[0] else nan,
+        "toe_max_cm": d["toe_max"],
+        "lag_min_cm": d["lead_lag_min"],
+        "lead_at_impact_cm": d["lead_at_impact"],
+        "torque_torso_nm": r["peak_torque_nm"]["torso"],
+        "torque_shoulder_nm": r["peak_torque_nm"]["shoulder"],
+        "onset_inversion_s": inversion,
+        "plane_max_deg": r["swing_plane_deg"]["max"],
+        "plane_at_impact_deg": r["swing_plane_deg"]["at_impact"],
+        "wrist_min_deg": r["q_min_deg"]["wrist"],
+        "penalty_mps": sum(r.get("penalties", {}).values()),
+    }
+
+
+def shortfalls(m: dict[str, float]) -> dict[str, float]:
+    """Each target's shortfall in scale units (0 = met; a missing value counts 100)."""
+    out = {}
+    for t in TARGETS:
+        v = m[t.name]
+        out[t.name] = 100.0 if not np.isfinite(v) else max(t.lo - v, 0.0, v - t.hi) / t.scale
+    return out
+
+
+def score(m: dict[str, float]) -> float:
+    return float(sum(shortfalls(m).values()))
+
+
+def build_reading(cfg: dict, choices: dict) -> tuple[dict, model.Built]:
+    """The config with one reading's [geometry] choices, and its compiled model.
+    Raises config.ConfigError or geometry.GeometryError for a reading that cannot be built."""
+    c = config.merge(cfg, {"geometry": choices})
+    return c, model.build(c)
+
+
+def same_structure(a: model.Built, b: model.Built) -> bool:
+    """Readings can share one compiled simulation only if nothing but frames and axes differ."""
+    ma, mb = a.mj, b.mj
+    keys = ("body_parentid", "jnt_type", "body_mass", "body_inertia", "body_ipos", "jnt_stiffness")
+    return (ma.nbody, ma.njnt, ma.nv) == (mb.nbody, mb.njnt, mb.nv) and all(
+        np.array_equal(getattr(ma, k), getattr(mb, k)) for k in keys
+    )
+
+
+def stack(geoms: list[simulate.GeometryParams]) -> simulate.GeometryParams:
+    return jax.tree_util.tree_map(lambda *xs: jnp.stack(xs), *geoms)
+
+
+def optimise_readings(
+    prob: run.Problem,
+    geo: simulate.GeometryParams,
+    pop: int,
+    generations: int,
+    seed: int,
+    log: Callable[[str], None] = print,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Best member (R, n) and fitness (R,) of each of R readings (`geo` with leading R) after
+    `generations` generations of the GA, run side by side (one compiled evaluation)."""
+    gp = run.ga_params(prob.cfg, prob)
+    n_read = jax.tree_util.tree_leaves(geo)[0].shape[0]
+    base = dataclasses.replace(simulate.broadcast(prob.sim.default_params, n_read), geometry=geo)
+
+    @jax.jit
+    def evaluate_tell(st, x, b):
+        f, _, _ = jax.vmap(prob.evaluate)(x, b)
+        return jax.vmap(optimiser.tell)(st, x, f)
+
+    init = jax.jit(jax.vmap(lambda k: optimiser.init(k, gp, pop)))
+    ask = jax.jit(jax.vmap(optimiser.ask, in_axes=(0, 0, None)))
+    key = jax.random.PRNGKey(seed)
+    for g in range(generations + 1):
+        keys = jax.random.split(jax.random.fold_in(key, g), n_read)
+        if g == 0:
+            st = init(keys)
+            st = evaluate_tell(st, st.pop, base)
+        else:
+            st = evaluate_tell(st, ask(keys, st, gp), base)
+        best = np.asarray(st.best_f)
+        log(
+            f"  gen {g:3d}/{generations}: best fitness over readings {best.max():7.2f}, median {np.median(best):7.2f}"
+        )
+    return np.asarray(st.best_x), np.asarray(st.best_f)
+
+
+def results(
+    prob: run.Problem,
+    geo: simulate.GeometryParams,
+    best_x: np.ndarray,
+    reading_cfgs: list[dict],
+    builts: list[model.Built],
+) -> list[dict]:
+    """A `best.json`-style result (variables, report with the speed split) per reading's best."""
+    base = prob.sim.default_params
+    timing, p = jax.vmap(prob.member, in_axes=(0, None))(jnp.asarray(best_x), base)
+    p = dataclasses.replace(p, geometry=geo)
+    s = jax.jit(jax.vmap(prob.sim.summary_fn, in_axes=(0, 0, None)))(timing, p, prob.ref)
+    out = []
+    for r, (c, b) in enumerate(zip(reading_cfgs, builts)):
+        sr = jax.tree_util.tree_map(lambda a: a[r], s)
+        f, pens = objectives.speed_fitness(sr, jnp.asarray(b.ball), c["penalty"])
+        rep = report.swing_report(sr, float(f), {k: float(v) for k, v in pens.items()})
+        rows, qpos, qvel = native.trajectory(b, c, np.asarray(timing[r]), prob.sim.n_steps)
+        rep.update(contributions.report(b, rows, qpos, qvel, rep["impact_time_s"]))
+        out.append(
+            {"variables": dict(zip(prob.names, map(float, best_x[r]))), "fitness": float(f), "report": rep}
+        )
+    return out
