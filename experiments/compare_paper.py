@@ -1,10 +1,17 @@
-"""Side-by-side: a speed run's best swing against the paper's reported figures (MODEL_NOTES table).
+"""Side-by-side: a speed run's best swing against the paper's reported figures (MODEL_NOTES table),
+then every target of the geometry search (swing_mjx/readings.py) with its measured value.
 
-Usage: python experiments/compare_paper.py runs/paper/best.json   (prints a Markdown table)
+Usage: python experiments/compare_paper.py runs/paper/best.json [RIGID_BEST.json]
+       (prints Markdown tables; the second file, a run with shaft.flex = "rigid", adds its Gx)
 """
 
+import contextlib
 import json
+import math
 import sys
+
+with contextlib.redirect_stdout(sys.stderr):
+    from swing_mjx import readings
 
 PAPER = [  # (label, paper value, how to read ours from best.json)
     ("Gx clubhead speed at impact (m/s)", "41.9", lambda r: r["clubhead_velocity_mps"][0]),
@@ -24,7 +31,33 @@ PAPER = [  # (label, paper value, how to read ours from best.json)
 ]
 
 
-def main(path: str) -> None:
+def targets(best: dict, rigid: dict | None) -> None:
+    m = readings.measures(best)
+    short = readings.shortfalls(m)
+    print("\n| target | range | swing_mjx | met |")
+    print("|---|---|---|---|")
+    for t in readings.TARGETS:
+        rng = (
+            f"{t.lo:g} to {t.hi:g}"
+            if math.isfinite(t.lo) and math.isfinite(t.hi)
+            else (f"<= {t.hi:g}" if math.isfinite(t.hi) else f">= {t.lo:g}")
+        )
+        print(f"| {t.name} | {rng} {t.unit} | {m[t.name]:.3g} | {'yes' if short[t.name] == 0 else 'no'} |")
+    if rigid is not None:
+        gx, gr = best["report"]["clubhead_velocity_mps"][0], rigid["report"]["clubhead_velocity_mps"][0]
+        print(
+            f"| rigid club re-optimised, Gx within 2 m/s | {gx:.2f} vs {gr:.2f} | {gr - gx:+.2f} | {'yes' if abs(gr - gx) <= 2 else 'no'} |"
+        )
+    split = best["report"].get("velocity_contribution_mps") or {}
+    work = best["report"].get("generator_work_j") or {}
+    print("\n| source | Gx | Gy | Gz (m/s at impact) | generator work to impact (J) |")
+    print("|---|---|---|---|---|")
+    for k, v in split.items():
+        w = f"{work[k]:.0f}" if k in work else "-"
+        print(f"| {k} | {v[0]:.1f} | {v[1]:.1f} | {v[2]:.1f} | {w} |")
+
+
+def main(path: str, rigid_path: str | None = None) -> None:
     best = json.load(open(path))
     r, v = best["report"], best["variables"]
     print("| quantity | paper | swing_mjx |")
@@ -42,7 +75,8 @@ def main(path: str) -> None:
     )
     print(f"| onsets (s) | torso 0, shoulder 0.07, wrist 0.16, arm 0.17 | {ons} |")
     print(f"| switch-offs (s) | torso, shoulder, arm on to impact; wrist short | {offs} |")
+    targets(best, json.load(open(rigid_path)) if rigid_path else None)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "runs/paper/best.json")
+    main(*(sys.argv[1:] or ["runs/paper/best.json"]))

@@ -3,8 +3,9 @@
 Usage: python experiments/geometry_search.py [CONFIG] [--readings N] [--pop P] [--gens G] [--seed S]
            [--out docs/readings.csv] [--set key=value ...] [--range key=lo,hi ...] [--choices CSV]
 
-Draws N readings of the open geometry (geometry.py) from the ranges in RANGES (Latin hypercube),
-adds the hand-picked ones in NAMED, builds each (a reading that cannot be built is listed as such),
+Draws N readings of the open geometry (geometry.py) from the ranges in RANGES (Latin hypercube;
+`--range` narrows one, `--choices` reruns the readings of an earlier CSV), builds each (a reading
+that cannot be built is listed as such),
 runs the paper's speed optimisation on all of them at once (readings.py: one compiled GA over
 readings x population), and scores every optimum on the targets (readings.TARGETS). Writes one CSV
 row per reading: its choices, each target's measure, the score, and why a reading was unusable.
@@ -39,7 +40,6 @@ RANGES = {
     "address_torso_deg": (80.0, 110.0),
     "ball_offset_x": (-0.10, 0.20),
 }
-NAMED: dict[str, dict] = {}
 
 
 def top_arm_azimuth(sz: np.ndarray, elev: float, cone: float) -> float:
@@ -78,13 +78,16 @@ def draw(n: int, seed: int) -> list[dict]:
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("config", nargs="?", default="configs/paper.toml")
-    ap.add_argument("--readings", type=int, default=32)
+    ap.add_argument("--readings", type=int, default=32, help="readings to draw (besides --choices)")
     ap.add_argument("--pop", type=int, default=64)
     ap.add_argument("--gens", type=int, default=10)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default="docs/readings.csv")
     ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--choices", default="", help="a CSV of readings to rerun instead of drawing")
+    ap.add_argument(
+        "--choices", action="append", default=[], help="a CSV of readings to rerun instead of drawing"
+    )
+    ap.add_argument("--top", type=int, default=0, help="with --choices: only each file's N best readings")
     ap.add_argument("--range", action="append", default=[], help="narrow a drawn range: key=lo,hi")
     a = ap.parse_args()
     for item in a.range:
@@ -93,11 +96,18 @@ def main() -> int:
             ap.error(f"--range: unknown key {k!r} (known: {', '.join(RANGES)})")
         RANGES[k] = tuple(float(x) for x in v.split(","))
     cfg = config.load(a.config, a.set)
+    pose = {"shoulder_axis_pose": cfg["geometry"]["shoulder_axis_pose"]}
+    cand = [r | pose for r in draw(a.readings, a.seed)]
     if a.choices:
-        with open(a.choices) as f:
-            cand = [{k: float(r[k]) for k in RANGES} for r in csv.DictReader(f) if r.get("status") == "ok"]
-    else:
-        cand = [*NAMED.values(), *draw(a.readings, a.seed)]
+        for path in a.choices:
+            with open(path) as f:
+                ok_rows = sorted(
+                    (r for r in csv.DictReader(f) if r["status"] == "ok"), key=lambda r: float(r["score"])
+                )
+            cand += [
+                {k: float(r[k]) for k in RANGES} | {"shoulder_axis_pose": r.get("shoulder_axis_pose", "top")}
+                for r in ok_rows[: a.top or None]
+            ]
     base = None
     ok, bad = [], []
     for row in cand:
@@ -125,7 +135,14 @@ def main() -> int:
     print(f"optimised in {time.time() - t0:.0f} s", file=sys.stderr)
     res = readings.results(prob, geo, best_x, [c for _, c, _ in ok], [b for _, _, b in ok])
     names = [t.name for t in readings.TARGETS]
-    cols = list(RANGES) + ["top_arm_azimuth_deg"] + names + ["score", "status"] + list(prob.names)
+    cols = (
+        ["shoulder_axis_pose"]
+        + list(RANGES)
+        + ["top_arm_azimuth_deg"]
+        + names
+        + ["score", "status"]
+        + list(prob.names)
+    )
     rows = []
     for (row, c, _), r in zip(ok, res):
         m = readings.measures(r)

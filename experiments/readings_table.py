@@ -11,11 +11,14 @@ from __future__ import annotations
 
 import argparse
 import collections
+import contextlib
 import csv
 import math
 import sys
+from pathlib import Path
 
-from swing_mjx import readings
+with contextlib.redirect_stdout(sys.stderr):
+    from swing_mjx import readings
 
 CHOICES = (
     ("shoulder_axis_tilt_deg", "Sz tilt"),
@@ -43,6 +46,7 @@ SHORT = {
     "plane_at_impact_deg": "plane imp",
     "wrist_min_deg": "wrist min",
     "penalty_mps": "penalty",
+    "hub_height_m": "hub",
 }
 
 
@@ -51,17 +55,26 @@ def main() -> int:
     ap.add_argument("csv", nargs="+")
     ap.add_argument("--top", type=int, default=30)
     a = ap.parse_args()
-    rows = [r for path in a.csv for r in csv.DictReader(open(path))]
+    rows = [r | {"round": Path(path).stem} for path in a.csv for r in csv.DictReader(open(path))]
     ok = sorted((r for r in rows if r["status"] == "ok"), key=lambda r: float(r["score"]))
     bad = collections.Counter(r["status"] for r in rows if r["status"] != "ok")
-    heads = [h for _, h in CHOICES] + [SHORT[t.name] for t in readings.TARGETS] + ["score"]
+    heads = ["round"] + [h for _, h in CHOICES] + [SHORT[t.name] for t in readings.TARGETS] + ["score"]
     print("| " + " | ".join(heads) + " |")
     print("|" + "---|" * len(heads))
     for r in ok[: a.top]:
-        cells = [f"{float(r[k]):.0f}" if k != "ball_offset_x" else f"{float(r[k]):.2f}" for k, _ in CHOICES]
+        cells = [r["round"]]
+        cells += [f"{float(r[k]):.0f}" if k != "ball_offset_x" else f"{float(r[k]):.2f}" for k, _ in CHOICES]
         for t in readings.TARGETS:
             v = float(r[t.name])
-            txt = "-" if not math.isfinite(v) else f"{v:.2f}" if abs(v) < 1 else f"{v:.1f}"
+            txt = (
+                "-"
+                if not math.isfinite(v)
+                else f"{v:.3f}"
+                if abs(v) < 0.1
+                else f"{v:.2f}"
+                if abs(v) < 2
+                else f"{v:.1f}"
+            )
             cells.append(txt if math.isfinite(v) and t.lo <= v <= t.hi else f"**{txt}**")
         cells.append(f"{float(r['score']):.1f}")
         print("| " + " | ".join(cells) + " |")

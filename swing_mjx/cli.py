@@ -70,10 +70,11 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     _host_devices()
     _quiet_imports()
-    from . import config, kinematics
+    from . import config, geometry, kinematics
 
     try:
         cfg = config.load(args.config, args.set)
+        geometry.derive(cfg["geometry"], config.segments(cfg), cfg["initial"]["q_deg"])
         if args.cmd == "validate":
             cfg = config.merge(cfg, {"optimiser": {"objective": "validate"}})
         if args.cmd in ("optimise", "validate") and cfg["optimiser"]["objective"] == "validate":
@@ -81,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
         out = getattr(args, "out", None)
         if out is not None and out.exists() and not out.is_dir():
             raise config.ConfigError(f"--out '{out}': exists and is not a directory")
-    except (config.ConfigError, kinematics.KinematicsError) as e:
+    except (config.ConfigError, geometry.GeometryError, kinematics.KinematicsError) as e:
         print(f"swing-mjx: error: {e}", file=sys.stderr)
         return 2
     from . import commands

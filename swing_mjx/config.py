@@ -73,24 +73,24 @@ def _schema() -> dict[str, dict[str, tuple[Any, str, Any]]]:
     s["passive"] = {
         # an anatomical stop on wrist cocking (not in the paper; see docs/model.md)
         "wrist_min_deg": (60.0, "deg", None),
-        "wrist_stop_stiffness": (200.0, "N m/rad", _nonneg),
-        "wrist_stop_damping": (2.0, "N m s/rad", _nonneg),
+        "wrist_stop_stiffness": (0.0, "N m/rad", _nonneg),
+        "wrist_stop_damping": (0.0, "N m s/rad", _nonneg),
     }
     s["geometry"] = {
         # every open choice of the paper's lost figures 1-3, with its whole range (docs/model.md)
         "torso_tilt_deg": (30.0, "deg", None),
         "shoulder_axis_pose": ("top", "top/address", lambda v: v in ("top", "address")),
-        "shoulder_axis_tilt_deg": (50.0, "deg from vertical", lambda v: 0 <= v <= 180),
-        "shoulder_axis_azimuth_deg": (-120.0, "deg from +x toward +y", lambda v: -360 <= v <= 360),
-        "top_arm_elevation_deg": (5.0, "deg", lambda v: -90 <= v <= 90),
-        "top_arm_azimuth_deg": (146.0, "deg from +x toward +y", lambda v: -360 <= v <= 360),
-        "wrist_axis_deg": (0.0, "deg about the arm from Sz", lambda v: -360 <= v <= 360),
-        "address_torso_deg": (90.0, "deg", None),
-        "address_q_arm_deg": (90.0, "deg", None),
+        "shoulder_axis_tilt_deg": (54.5, "deg from vertical", lambda v: 0 <= v <= 180),
+        "shoulder_axis_azimuth_deg": (205.5, "deg from +x toward +y", lambda v: -360 <= v <= 360),
+        "top_arm_elevation_deg": (19.85, "deg", lambda v: -90 <= v <= 90),
+        "top_arm_azimuth_deg": (127.0, "deg from +x toward +y", lambda v: -360 <= v <= 360),
+        "wrist_axis_deg": (63.43, "deg about the arm from Sz", lambda v: -360 <= v <= 360),
+        "address_torso_deg": (76.03, "deg", None),
+        "address_q_arm_deg": (35.29, "deg", None),
         "arm_rotation_sign": (-1, "+1/-1", lambda v: v in (1, -1)),
         "club_loft_deg": (10.5, "deg", lambda v: 0 <= v <= 60),
         "ball_height": (0.03, "m", None),
-        "ball_offset": ([0.0, 0.0, 0.0], "m", None),
+        "ball_offset": ([-0.075, 0.0, 0.0], "m", None),
     }
     s["initial"] = {
         "q_deg": ([0.0, 20.0, 0.0, 70.0], "deg", None),

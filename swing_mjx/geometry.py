@@ -113,7 +113,10 @@ def derive(g: dict, segments: dict, q_top_deg: list[float]) -> Geometry:
     a_top = direction(g["top_arm_elevation_deg"], g["top_arm_azimuth_deg"])
     perp = sz - (a_top @ sz) * a_top
     if np.linalg.norm(perp) < 1e-6:
-        raise GeometryError("geometry: the top arm lies along Sz, so the wrist axis has no reference")
+        raise GeometryError(
+            "geometry: the top arm (top_arm_elevation_deg, top_arm_azimuth_deg) lies along Sz "
+            "(shoulder_axis_*), so wrist_axis_deg has no reference"
+        )
     arm0 = rot(sz, -q_s_top) @ a_top  # arm direction at Q_Shoulder = 0
     w_top = rot(a_top, np.deg2rad(g["wrist_axis_deg"])) @ unit(perp)
     w0 = rot(sz, -q_s_top) @ w_top
@@ -126,7 +129,10 @@ def derive(g: dict, segments: dict, q_top_deg: list[float]) -> Geometry:
         q_s_a += 2 * np.pi
     a_addr = r_t @ rot(sz, q_s_a) @ arm0
     if a_addr[1] > 0:
-        raise GeometryError("geometry: at the address the arm's lowest point is behind the golfer (y > 0)")
+        raise GeometryError(
+            "geometry: at the address the arm's lowest point is behind the golfer (y > 0); "
+            "this shoulder_axis_* with this top arm (top_arm_*) cannot reach a ball in front"
+        )
 
     # Club frame at the address: shaft toward the head, back of the face toward -x (face square).
     z_c = a_addr

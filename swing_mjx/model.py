@@ -174,3 +174,13 @@ def build(cfg: dict) -> Built:
         k=k,
         c=c,
     )
+
+
+def address_summary(built: Built) -> dict:
+    """The address pose the geometry implies, for reports: hub height, ball, paper angles."""
+    g = built.geom
+    return {
+        "hub_height_m": float(g.hub[2]),
+        "ball_m": [float(x) for x in built.ball],
+        "q_deg": dict(zip(ARM_JOINTS, map(float, g.address_q_deg))),
+    }

@@ -49,6 +49,8 @@ TARGETS = (
     Target("plane_at_impact_deg", 120.0, 140.0, 2.0, "deg"),
     Target("wrist_min_deg", 40.0, np.inf, 5.0, "deg"),
     Target("penalty_mps", -np.inf, 0.5, 1.0, "m/s"),
+    # a plausible driver address for the paper's 1.83 m golfer (not one of the paper's figures)
+    Target("hub_height_m", 1.35, 1.50, 0.02, "m"),
 )
 
 
@@ -79,6 +81,7 @@ def measures(result: dict) -> dict[str, float]:
         "plane_at_impact_deg": r["swing_plane_deg"]["at_impact"],
         "wrist_min_deg": r["q_min_deg"]["wrist"],
         "penalty_mps": sum(r.get("penalties", {}).values()),
+        "hub_height_m": r.get("address", {}).get("hub_height_m", nan),
     }
 
 
@@ -170,6 +173,7 @@ def results(
         rep = report.swing_report(sr, float(f), {k: float(v) for k, v in pens.items()})
         rows, qpos, qvel = native.trajectory(b, c, np.asarray(timing[r]), prob.sim.n_steps)
         rep.update(contributions.report(b, rows, qpos, qvel, rep["impact_time_s"]))
+        rep["address"] = model.address_summary(b)
         out.append(
             {"variables": dict(zip(prob.names, map(float, best_x[r]))), "fitness": float(f), "report": rep}
         )

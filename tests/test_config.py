@@ -66,6 +66,8 @@ def test_nan_in_file(tmp_path):
         ["simulate", "configs/paper.toml", "--set", "bogus.key=1"],
         ["optimise", "configs/paper.toml", "--set", "optimiser.tournament=0"],
         ["validate", "configs/paper.toml", "--set", "golfer.csv='missing.csv'"],
+        ["simulate", "configs/paper.toml", "--set", "geometry.shoulder_axis_azimuth_deg=30"],
+        ["simulate", "configs/paper.toml", "--set", "geometry.shoulder_axis_pose=waist"],
     ],
 )
 def test_cli_bad_input_exit_2_nothing_written(tmp_path, capsys, args):

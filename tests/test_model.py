@@ -41,7 +41,7 @@ def test_axes_follow_the_config(built, cfg):
 def test_top_of_backswing_is_the_configured_pose(built, cfg):
     g, gc = built.geom, cfg["geometry"]
     _, s, p = pose(built, cfg["initial"]["q_deg"])
-    trail, hub, lead, wrist, rc = p[0], p[1], p[2], p[3], p[8]
+    trail, hub, lead, wrist, rc = p[0], p[1], p[2], p[3], p[7]
     assert lead[1] < hub[1] and trail[1] > hub[1]  # shoulders turned: lead toward the ball
     arm = (wrist - lead) / np.linalg.norm(wrist - lead)
     assert arm == pytest.approx(
@@ -75,7 +75,7 @@ def test_address_is_the_lowest_point_of_the_arc(built, cfg):
     q = np.rad2deg(built.address_q)
     z = [pose(built, q + [0, dq, 0, 0])[1]["rc_z"] for dq in (-2.0, 0.0, 2.0)]
     assert z[1] < z[0] and z[1] < z[2]
-    assert z[1] == pytest.approx(cfg["geometry"]["ball_height"], abs=1e-9)
+    assert z[1] == pytest.approx(cfg["geometry"]["ball_height"], abs=1e-7)  # the MJCF holds 9 digits
     assert q[2] == pytest.approx(cfg["geometry"]["address_q_arm_deg"])
 
 

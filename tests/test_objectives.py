@@ -22,6 +22,7 @@ def summary(**kw):
         lead_min=-0.04,
         plane_max=160.0,
         torque_peak=np.zeros(4),
+        q_min=np.array([0.0, 20.0, 0.0, 70.0]),
         range_excess_deg=0.0,
         chest_violation=0.0,
         rc_x_max=0.5,

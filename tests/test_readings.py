@@ -59,6 +59,7 @@ def _result(**over):
         "swing_plane_deg": {"max": 165.0, "at_impact": 130.0},
         "q_min_deg": {"torso": 0.0, "shoulder": 10.0, "arm": -20.0, "wrist": 60.0},
         "penalties": {"miss": 0.0},
+        "address": {"hub_height_m": 1.42},
     }
     rep.update(over)
     x = {"onset_torso": 0.0, "onset_shoulder": 0.07, "onset_arm": 0.17, "onset_wrist": 0.16}

@@ -54,6 +54,7 @@ def test_optimise_cli_writes_run_directory(tmp_path, capsys):
         "fig9_shaft_deflection.png",
         "strobe.png",
         "convergence.png",
+        "speed_sources.png",
     ):
         assert (out / name).exists(), name
     rows = list(csv.DictReader(open(out / "history.csv")))
@@ -63,6 +64,13 @@ def test_optimise_cli_writes_run_directory(tmp_path, capsys):
     assert config.load(out / "config.toml") == config.load("configs/quick.toml", TINY)
     res = json.loads((out / "best.json").read_text())
     assert set(res["variables"]) >= {"onset_torso", "duration_wrist"}
+    rep = res["report"]
+    if rep["impact"]:
+        split = rep["velocity_contribution_mps"]
+        assert set(split) == {"torso", "shoulder", "arm", "wrist", "shaft"}
+        total = np.sum([split[k] for k in split], axis=0)
+        assert total == pytest.approx(rep["clubhead_velocity_mps"], abs=0.02)  # C (float64) vs MJX
+    assert set(rep["generator_work_j"]) == {"torso", "shoulder", "arm", "wrist"}
     assert str(out) in capsys.readouterr().out
 
 
@@ -85,7 +93,10 @@ def test_simulate_cli_json_and_out(tmp_path, capsys):
     assert 20 < vx < 60  # tens of m/s, toward the target
     assert set(r["peak_torque_nm"]) == {"torso", "shoulder", "arm", "wrist"}
     assert set(r["shaft_deflection_cm"]) == {"toe_max", "toe_at_impact", "lead_lag_min", "lead_at_impact"}
-    for name in ("config.toml", "summary.json", "trajectory.npz", "strobe.png", "fig9_shaft_deflection.png"):
+    split = np.array(list(r["velocity_contribution_mps"].values()))
+    assert split.shape == (5, 3) and split.sum(axis=0) == pytest.approx([vx, vy, vz], abs=0.02)
+    assert r["address"]["hub_height_m"] > 1.0 and len(r["address"]["ball_m"]) == 3
+    for name in ("config.toml", "summary.json", "trajectory.npz", "strobe.png", "fig9_shaft_deflection.png", "speed_sources.png"):
         assert (out / name).exists(), name
     z = np.load(out / "trajectory.npz")
     assert z["samples"].shape[1] == len(z["columns"])
