@@ -17,9 +17,9 @@ import numpy as np
 
 from swing_mjx import config, kinematics, model, simulate
 
-TRUE = {  # onset x4, duration x4 (s), then Tm and omega_max scales
-    "onset": [0.045, 0.100, 0.130, 0.185],
-    "duration": [0.30, 0.25, 0.17, 0.20],
+TRUE = {  # onset x4, duration x4 (s), then Tm and omega_max scales (near the default's speed optimum)
+    "onset": [0.065, 0.105, 0.075, 0.185],
+    "duration": [0.33, 0.29, 0.20, 0.20],
     "tm_scale": 0.95,
     "omega_scale": 1.05,
 }

@@ -111,9 +111,11 @@ def _schema() -> dict[str, dict[str, tuple[Any, str, Any]]]:
         "gravity": (9.81, "m/s^2", _nonneg),
     }
     s["timing"] = {
-        # onset s, duration s per generator (torso, shoulder, arm, wrist)
-        "onset": ([0.0, 0.07, 0.17, 0.16], "s", lambda v: all(x >= 0 for x in v)),
-        "duration": ([0.40, 0.40, 0.40, 0.05], "s", lambda v: all(x >= 0 for x in v)),
+        # onset s, duration s per generator (torso, shoulder, arm, wrist): the default geometry's
+        # speed optimum (make run, 2026-12-13); the paper's onsets 0, 0.07, 0.17, 0.16 s miss the ball
+        # under it
+        "onset": ([0.0786, 0.1242, 0.1387, 0.1895], "s", lambda v: all(x >= 0 for x in v)),
+        "duration": ([0.2585, 0.2328, 0.0981, 0.1595], "s", lambda v: all(x >= 0 for x in v)),
         "tm_scale": (1.0, "-", _pos),
         "omega_scale": (1.0, "-", _pos),
     }

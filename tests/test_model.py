@@ -79,7 +79,23 @@ def test_address_is_the_lowest_point_of_the_arc(built, cfg):
     assert q[2] == pytest.approx(cfg["geometry"]["address_q_arm_deg"])
 
 
-def test_address_pose_puts_the_head_at_the_ball_square(built):
+@pytest.fixture(scope="module")
+def square(cfg):
+    """The default reading with the torso square at the address and the ball not moved."""
+    return model.build(
+        config.merge(cfg, {"geometry": {"address_torso_deg": 90.0, "ball_offset": [0.0, 0.0, 0.0]}})
+    )
+
+
+def test_ball_offset_moves_the_ball_from_the_address_point(built, square, cfg):
+    q = np.rad2deg(built.address_q)
+    _, s, _ = pose(built, q)
+    rc = np.array([s["rc_x"], s["rc_y"], s["rc_z"]])
+    assert built.ball - rc == pytest.approx(cfg["geometry"]["ball_offset"], abs=1e-7)
+
+
+def test_address_pose_puts_the_head_at_the_ball_square(square):
+    built = square
     q = np.rad2deg(built.address_q)
     d, s, p = pose(built, q)
     assert np.allclose([s["rc_x"], s["rc_y"], s["rc_z"]], built.ball, atol=1e-9)
@@ -91,10 +107,10 @@ def test_address_pose_puts_the_head_at_the_ball_square(built):
     assert s["ang_arm"] == pytest.approx(s["ang_club"], abs=1e-6)
 
 
-def test_swing_plane_by_hand(built):
+def test_swing_plane_by_hand(square):
     """At a square address the plane holds the shoulder line (+x) and the arm: its y-z trace is
     180 deg minus the arm's angle below horizontal in the y-z plane, from -y."""
-    d, s, p = pose(built, np.rad2deg(built.address_q))
+    d, s, p = pose(square, np.rad2deg(square.address_q))
     arm = p[3] - p[2]
     drop = np.degrees(np.arctan2(-arm[2], -arm[1]))
     assert s["plane"] == pytest.approx(180.0 - drop, abs=1e-4)

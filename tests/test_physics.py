@@ -16,9 +16,17 @@ def both(sim, built, cfg):
     return np.asarray(rows), ref
 
 
-def test_mjx_matches_c_over_the_whole_downswing(both):
-    rows, ref = both
+def test_mjx_matches_c_over_the_whole_downswing(both, sim, cfg):
+    """From the top to impact (past it the club keeps whirling and float32 drift grows)."""
+    s = sim.summary(
+        jnp.asarray(simulate.timing_vector(cfg)),
+        sim.default_params,
+        simulate.Ref.none(),
+    )
     c = simulate.COL
+    n = int(np.searchsorted(both[0][:, c["t"]], float(s.at_impact[c["t"]]))) + 1
+    assert bool(s.impact) and n > 1500  # impact at ~0.35 s: most of the horizon is compared
+    rows, ref = both[0][:n], both[1][:n]
     q = slice(c["q_torso"], c["q_wrist"] + 1)
     assert np.abs(rows[:, q] - ref[:, q]).max() < 0.05  # degrees, float32 MJX vs float64 C
     v = slice(c["v_x"], c["v_z"] + 1)

@@ -27,8 +27,10 @@ def test_a_traced_reading_runs_as_its_own_model(cfg, built, sim):
     traced = sim.summary(x, p, simulate.Ref.none())
     own = simulate.make(b, c).summary(x, simulate.default_params(b, c), simulate.Ref.none())
     assert bool(own.impact) and bool(traced.impact)
+    # float32 over ~1700 steps, constants folded differently: equal to 1e-4, where a wrong frame or
+    # axis differs at order 1
     for f in ("at_impact", "toe_max", "lead_min", "plane_max", "torque_peak", "q_min"):
-        np.testing.assert_allclose(getattr(traced, f), getattr(own, f), rtol=1e-6, atol=1e-6, err_msg=f)
+        np.testing.assert_allclose(getattr(traced, f), getattr(own, f), rtol=1e-4, atol=1e-4, err_msg=f)
 
 
 def test_stack_puts_readings_on_a_leading_axis(cfg, built):

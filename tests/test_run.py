@@ -96,7 +96,14 @@ def test_simulate_cli_json_and_out(tmp_path, capsys):
     split = np.array(list(r["velocity_contribution_mps"].values()))
     assert split.shape == (5, 3) and split.sum(axis=0) == pytest.approx([vx, vy, vz], abs=0.02)
     assert r["address"]["hub_height_m"] > 1.0 and len(r["address"]["ball_m"]) == 3
-    for name in ("config.toml", "summary.json", "trajectory.npz", "strobe.png", "fig9_shaft_deflection.png", "speed_sources.png"):
+    for name in (
+        "config.toml",
+        "summary.json",
+        "trajectory.npz",
+        "strobe.png",
+        "fig9_shaft_deflection.png",
+        "speed_sources.png",
+    ):
         assert (out / name).exists(), name
     z = np.load(out / "trajectory.npz")
     assert z["samples"].shape[1] == len(z["columns"])

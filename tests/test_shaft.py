@@ -72,5 +72,5 @@ def test_shafts_are_traced_no_recompilation(sim, cfg):
     s2 = f(timing, stack(ps[2], ps[3]), simulate.Ref.none())
     assert len(traces) == 1
     assert f._cache_size() == 1
-    toe = np.concatenate([np.asarray(s1.toe_max), np.asarray(s2.toe_max)])
-    assert len(set(np.round(toe, 6))) == 4  # the shafts really differ
+    lag = np.concatenate([np.asarray(s1.lead_min), np.asarray(s2.lead_min)])
+    assert len(set(np.round(lag, 6))) == 4  # the shafts really differ

@@ -15,7 +15,8 @@ from make_example_golfer import TRUE  # noqa: E402
 def test_true_controls_fit_the_synthetic_golfer_and_perturbed_ones_do_not():
     cfg = config.load("configs/validate.toml")
     prob = run.make_problem(cfg)
-    assert np.all(prob.golfer.r2 > 0.99)
+    g = prob.golfer
+    assert np.all(g.r2 > 0.99)
     true = np.array(TRUE["onset"] + TRUE["duration"] + [TRUE["tm_scale"], TRUE["omega_scale"]])
     late = true.copy()
     late[1] += 0.03  # shoulder on 30 ms later
@@ -23,5 +24,13 @@ def test_true_controls_fit_the_synthetic_golfer_and_perturbed_ones_do_not():
     weak[8] = 0.8  # 20 % weaker muscles
     f, _, _ = jax.jit(prob.evaluate)(jnp.asarray(np.stack([true, late, weak])), prob.sim.default_params)
     rmse = -np.asarray(f)
-    assert rmse[0] < 1.0  # the noise (0.5 deg) and the 6th-degree fit
     assert rmse[1] > 2 * rmse[0] and rmse[2] > 2 * rmse[0]
+    # per angle, the true controls miss the fitted curves by no more than the fit misses the data
+    # itself (the 0.5 deg noise, and the 6th-degree polynomial: the club's fast release near impact
+    # is what it follows worst)
+    timing, p = prob.member(jnp.asarray(true), prob.sim.default_params)
+    s = prob.sim.summary(timing, p, prob.ref)
+    per_angle = np.sqrt(np.asarray(s.sse) / int(s.n_ref))
+    fit = np.sqrt(np.mean((np.stack([np.polyval(c, g.t) for c in g.coef], axis=1) - g.raw) ** 2, axis=0))
+    assert np.all(per_angle <= fit + 0.1), (per_angle, fit)
+    assert per_angle[0] < 1.0 and per_angle[1] < 1.0  # torso and arm: the noise and the fit
