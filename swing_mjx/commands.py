@@ -10,7 +10,7 @@ import jax.numpy as jnp
 import mujoco
 import numpy as np
 
-from . import config, contributions, model, outcomes, plots, report, run
+from . import config, contributions, outcomes, plots, report, run
 from . import simulate as sim_mod
 
 
@@ -44,7 +44,6 @@ def analyse(prob: run.Problem, x: np.ndarray) -> tuple[dict, tuple[np.ndarray, .
     timing, p = prob.member(jnp.asarray(x), prob.sim.default_params)
     rows, qpos, qvel = (np.asarray(a) for a in prob.sim.trajectory(timing, p))
     rep.update(contributions.report(prob.sim.built, rows, qpos, qvel, rep["impact_time_s"]))
-    rep["address"] = model.address_summary(prob.sim.built)
     return rep, (rows, qpos, qvel)
 
 

@@ -65,11 +65,14 @@ def generator_work(rows: np.ndarray, t_impact: float | None, dt: float) -> np.nd
 def report(
     built: model.Built, rows: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, t_impact: float | None
 ) -> dict:
-    """`velocity_contribution_mps` (per source `[x, y, z]`, null without impact) and
-    `generator_work_j` (per generator) for a swing report."""
+    """`velocity_contribution_mps` (per source `[x, y, z]`, null without impact),
+    `generator_work_j` (per generator) and the `address` the geometry implies, for a swing report."""
     dt = float(built.mj.opt.timestep)
     work = generator_work(rows, t_impact, dt)
-    out: dict = {"generator_work_j": {j: float(w) for j, w in zip(model.ARM_JOINTS, work)}}
+    out: dict = {
+        "generator_work_j": {j: float(w) for j, w in zip(model.ARM_JOINTS, work)},
+        "address": model.address_summary(built),
+    }
     if t_impact is None:
         out["velocity_contribution_mps"] = None
         return out

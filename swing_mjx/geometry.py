@@ -136,7 +136,8 @@ def derive(g: dict, segments: dict, q_top_deg: list[float]) -> Geometry:
 
     # Club frame at the address: shaft toward the head, back of the face toward -x (face square).
     z_c = a_addr
-    y_c = unit(np.array([-1.0, 0.0, 0.0]) - (-z_c[0]) * z_c)
+    back = np.array([-1.0, 0.0, 0.0])
+    y_c = unit(back - (back @ z_c) * z_c)
     club_addr = np.column_stack([np.cross(y_c, z_c), y_c, z_c])
     sign = int(g["arm_rotation_sign"])
     r_chain = r_t @ rot(sz, q_s_a) @ rot(arm0, sign * q_a_a)

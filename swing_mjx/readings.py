@@ -21,7 +21,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import config, contributions, model, native, objectives, optimiser, report, run, simulate
+from . import config, contributions, model, native, optimiser, run, simulate
 
 
 @dataclass(frozen=True)
@@ -169,12 +169,8 @@ def results(
     out = []
     for r, (c, b) in enumerate(zip(reading_cfgs, builts)):
         sr = jax.tree_util.tree_map(lambda a: a[r], s)
-        f, pens = objectives.speed_fitness(sr, jnp.asarray(b.ball), c["penalty"])
-        rep = report.swing_report(sr, float(f), {k: float(v) for k, v in pens.items()})
+        rep, f = run.summary_report(c, sr, jnp.asarray(b.ball))
         rows, qpos, qvel = native.trajectory(b, c, np.asarray(timing[r]), prob.sim.n_steps)
         rep.update(contributions.report(b, rows, qpos, qvel, rep["impact_time_s"]))
-        rep["address"] = model.address_summary(b)
-        out.append(
-            {"variables": dict(zip(prob.names, map(float, best_x[r]))), "fitness": float(f), "report": rep}
-        )
+        out.append({"variables": dict(zip(prob.names, map(float, best_x[r]))), "fitness": f, "report": rep})
     return out

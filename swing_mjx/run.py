@@ -274,12 +274,18 @@ def evaluate_member(
     """Full report of one member (its summary, report dict and fitness)."""
     timing, p = prob.member(jnp.asarray(x), prob.sim.default_params if base is None else base)
     s = prob.sim.summary(timing, p, prob.ref)
-    f, pens = objectives.speed_fitness(s, prob.sim.ball_of(p), prob.cfg["penalty"])
+    r, f = summary_report(prob.cfg, s, prob.sim.ball_of(p))
+    return s, r, f
+
+
+def summary_report(cfg: dict, s: simulate.Summary, ball) -> tuple[dict, float]:
+    """The report dict and speed fitness of one streamed summary (plus RMSE for validation)."""
+    f, pens = objectives.speed_fitness(s, ball, cfg["penalty"])
     r = report.swing_report(s, float(f), {k: float(v) for k, v in pens.items()})
-    if prob.cfg["optimiser"]["objective"] == "validate":
+    if cfg["optimiser"]["objective"] == "validate":
         rmse = np.sqrt(np.asarray(s.sse) / max(int(s.n_ref), 1))
         r["rmse_deg"] = {"torso": float(rmse[0]), "arm": float(rmse[1]), "club": float(rmse[2])}
-    return s, r, float(f)
+    return r, float(f)
 
 
 def save_json(path: Path, obj: dict) -> None:
