@@ -1,4 +1,4 @@
-"""Side-by-side: a speed run's best swing against the paper's reported figures (MODEL_NOTES table),
+"""Side-by-side: a speed run's best swing against the paper's reported figures (sec. 3 and figs. 6-9),
 then every target of the geometry search (swing_mjx/readings.py) with its measured value.
 
 Usage: python experiments/compare_paper.py runs/paper/best.json [RIGID_BEST.json]

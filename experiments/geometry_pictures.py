@@ -23,7 +23,7 @@ def main() -> None:
     b = model.build(cfg)
     m, d, c = b.mj, mujoco.MjData(b.mj), outcomes.consts_from(b)
     poses = {
-        "top (0, 20, 0, 70)": np.deg2rad(cfg["initial"]["q_deg"]),
+        "top (0, 20, 0, 70)": np.deg2rad(cfg.initial.q_deg),
         "address ({:.0f}, {:.0f}, {:.0f}, {:.0f})".format(*np.rad2deg(b.address_q)): b.address_q,
     }
     fig, axs = plt.subplots(1, 3, figsize=(15, 5.5))

@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import csv
+import dataclasses
 import os
 import sys
 import time
@@ -56,10 +57,10 @@ def top_arm_azimuth(sz: np.ndarray, elev: float, cone: float) -> float:
     return float(grid[i]) if dirs[i, 0] < 0 else float("nan")
 
 
-def choices(row: dict, geo: dict) -> dict:
+def choices(row: dict, geo: config.GeometryChoices) -> dict:
     """A reading's [geometry] keys from a drawn row (`geo`: the config's other [geometry] keys)."""
     ch = {k: v for k, v in row.items() if k not in ("arm_cone_deg", "ball_offset_x")}
-    sz = geometry.shoulder_axis_at_top(geo | ch)
+    sz = geometry.shoulder_axis_at_top(dataclasses.replace(geo, **ch))
     ch["top_arm_azimuth_deg"] = top_arm_azimuth(sz, row["top_arm_elevation_deg"], row["arm_cone_deg"])
     ch["ball_offset"] = [row["ball_offset_x"], 0.0, 0.0]
     return ch
@@ -96,7 +97,7 @@ def main() -> int:
             ap.error(f"--range: unknown key {k!r} (known: {', '.join(RANGES)})")
         RANGES[k] = tuple(float(x) for x in v.split(","))
     cfg = config.load(a.config, a.set)
-    pose = {"shoulder_axis_pose": cfg["geometry"]["shoulder_axis_pose"]}
+    pose = {"shoulder_axis_pose": cfg.geometry.shoulder_axis_pose}
     cand = [r | pose for r in draw(a.readings, a.seed)]
     if a.choices:
         for path in a.choices:
@@ -111,7 +112,7 @@ def main() -> int:
     base = None
     ok, bad = [], []
     for row in cand:
-        ch = choices(row, cfg["geometry"])
+        ch = choices(row, cfg.geometry)
         if not np.isfinite(ch["top_arm_azimuth_deg"]):
             bad.append((row, "no top arm at that elevation makes that angle with Sz"))
             continue
@@ -146,7 +147,7 @@ def main() -> int:
     rows = []
     for (row, c, _), r in zip(ok, res):
         m = readings.measures(r)
-        top = {"top_arm_azimuth_deg": c["geometry"]["top_arm_azimuth_deg"]}
+        top = {"top_arm_azimuth_deg": c.geometry.top_arm_azimuth_deg}
         rows.append(row | top | m | {"score": readings.score(m), "status": "ok"} | r["variables"])
     for row, why in bad:
         rows.append(row | {"status": why})

@@ -1,7 +1,7 @@
 """Make configs/golfer_example.csv: a SYNTHETIC golfer for the validation run (not a live golfer).
 
 The paper's live-golfer data (2D video at 500 fps) are not public. This file is the model's own
-swing with known "true" controls (below), seen by the paper's camera (5.1 m away, 5.5 m up),
+swing with known "true" controls (configs/golfer_example_truth.toml), seen by the paper's camera (5.1 m away, 5.5 m up),
 sampled at 500 Hz from the top of the backswing to impact, with Gaussian noise (0.5 deg, seed 0)
 added to each angle to stand in for digitising error. The validation run should recover it: the
 RMSE of the fitted model against the filtered, polynomial-fitted curves should be well under 1 deg.
@@ -15,44 +15,35 @@ import sys
 import jax.numpy as jnp
 import numpy as np
 
-from swing_mjx import config, kinematics, model, simulate
+from swing_mjx import config, controls, kinematics, run, simulate
 
-TRUE = {  # onset x4, duration x4 (s), then Tm and omega_max scales (near the default's speed optimum)
-    "onset": [0.065, 0.105, 0.075, 0.185],
-    "duration": [0.33, 0.29, 0.20, 0.20],
-    "tm_scale": 0.95,
-    "omega_scale": 1.05,
-}
+TRUTH = "configs/golfer_example_truth.toml"  # the true controls (near the default's speed optimum)
 NOISE_DEG = 0.5
 FPS = 500
 
 
 def main(out: str = "configs/golfer_example.csv") -> None:
-    cfg = config.load("configs/paper.toml")
-    b = model.build(cfg)
-    sim = simulate.make(b, cfg)
-    x = jnp.asarray(TRUE["onset"] + TRUE["duration"])
-    p = dataclasses.replace(
-        sim.default_params,
-        tm_scale=jnp.asarray(TRUE["tm_scale"]),
-        omega_scale=jnp.asarray(TRUE["omega_scale"]),
-    )
-    s = sim.summary(x, p, simulate.Ref.none())
+    cfg = config.load(TRUTH)
+    prob = run.make_problem(config.merge(cfg, {"optimiser": {"objective": "speed"}}))
+    timing, scales = controls.split(controls.from_config(controls.ScaledTiming, cfg.timing))
+    p = dataclasses.replace(prob.default_params, **{k: jnp.asarray(v) for k, v in scales.items()})
+    s = run.summary_jit(prob.setup, timing, p, simulate.Ref.none())
     assert bool(s.impact), "the true controls must reach impact"
     t_imp = float(s.at_impact[simulate.COL["t"]])
-    rows, _, _ = sim.trajectory(x, p)
+    rows, _, _ = run.trajectory_jit(prob.setup, timing, p)
     rows = np.asarray(rows)
     c = simulate.COL
-    every = int(round(1.0 / FPS / sim.dt))
+    every = int(round(1.0 / FPS / prob.setup.dt))
     keep = rows[::every]
     keep = keep[keep[:, c["t"]] <= t_imp]
     ang = np.unwrap(np.deg2rad(keep[:, [c["ang_torso"], c["ang_arm"], c["ang_club"]]]), axis=0) * 180 / np.pi
     rng = np.random.default_rng(0)
     noisy = ang + rng.normal(0.0, NOISE_DEG, ang.shape)
+    t = cfg.timing
     comment = (
         "SYNTHETIC golfer, made by experiments/make_example_golfer.py: the model's own swing with\n"
-        f"onset {TRUE['onset']} s, duration {TRUE['duration']} s, Tm scale {TRUE['tm_scale']}, "
-        f"omega_max scale {TRUE['omega_scale']},\n"
+        f"onset {list(t.onset)} s, duration {list(t.duration)} s, Tm scale {t.tm_scale}, "
+        f"omega_max scale {t.omega_scale} ({TRUTH}),\n"
         f"seen by the paper's camera, {FPS} Hz, top of backswing to impact ({t_imp:.3f} s), "
         f"Gaussian noise {NOISE_DEG} deg (seed 0) on each angle."
     )

@@ -3,7 +3,7 @@
 Both sides run the full downswing with the muscle law on the model the config generates, at the
 config's time step and horizon:
 
-* MJX: `run.make_problem(cfg).evaluate`, i.e. the scan with the muscle law, impact detection and the
+* MJX: `run.evaluate` of the config's problem, i.e. the scan with the muscle law, impact detection and the
   speed fitness, `vmap`ped over the population and sharded over one XLA host device per core;
 * native: `mujoco.rollout` stepping the whole population one step at a time on all cores (a
   persistent thread pool), the muscle law in numpy between steps (it needs each member's joint
@@ -30,7 +30,7 @@ import jax.numpy as jnp
 import mujoco
 import numpy as np
 
-from . import config, model, native, optimiser, run, simulate
+from . import config, controls, native, optimiser, run
 
 
 def _pop(key: jax.Array, prob: run.Problem, n: int) -> jax.Array:
@@ -52,13 +52,13 @@ def mjx_eval(prob: run.Problem, pop: int, repeats: int = 2) -> dict:
     x = _pop(jax.random.PRNGKey(pop), prob, pop)
     if shard is not None:
         x = jax.device_put(x, shard)
-    f = jax.jit(prob.evaluate)
-    base = prob.sim.default_params
+    f = jax.jit(run.evaluate, static_argnums=0)
+    base = prob.default_params
     t0 = time.perf_counter()
-    jax.block_until_ready(f(x, base))
+    jax.block_until_ready(f(prob, x, base))
     first = time.perf_counter() - t0
-    sec = _time(lambda: jax.block_until_ready(f(x, base)), repeats)
-    steps = prob.sim.n_steps
+    sec = _time(lambda: jax.block_until_ready(f(prob, x, base)), repeats)
+    steps = prob.setup.n_steps
     return {
         "population": pop,
         "seconds": sec,
@@ -69,13 +69,15 @@ def mjx_eval(prob: run.Problem, pop: int, repeats: int = 2) -> dict:
     }
 
 
-def native_eval(
-    built: model.Built, cfg: dict, prob: run.Problem, pop: int, n_steps: int, repeats: int = 1
-) -> dict:
-    x = np.asarray(_pop(jax.random.PRNGKey(pop), prob, pop))[:, :8]
+def native_eval(prob: run.Problem, pop: int, repeats: int = 1) -> dict:
+    """The same population on the C engine (`mujoco.rollout`, all cores)."""
+    x = np.asarray(_pop(jax.random.PRNGKey(pop), prob, pop))
+    c = controls.unravel(prob.objective.controls, x)
+    few = controls.unravel(prob.objective.controls, x[: min(pop, 8)])
+    built, cfg, n_steps = prob.setup.built, prob.cfg, prob.setup.n_steps
     threads = os.cpu_count() or 1
-    native.population_rollout(built, cfg, x[: min(pop, 8)], 5, threads)  # warm the pool
-    sec = _time(lambda: native.population_rollout(built, cfg, x, n_steps, threads), repeats)
+    native.population_rollout(built, cfg, few, 5, threads)  # warm the pool
+    sec = _time(lambda: native.population_rollout(built, cfg, c, n_steps, threads), repeats)
     return {
         "population": pop,
         "seconds": sec,
@@ -85,9 +87,9 @@ def native_eval(
     }
 
 
-def ga_overhead(prob: run.Problem, cfg: dict, pop: int) -> dict:
+def ga_overhead(prob: run.Problem, pop: int) -> dict:
     """Time of one GA ask + tell (selection, crossover, mutation, elitism) without the evaluation."""
-    gp = run.ga_params(cfg, prob)
+    gp = run.ga_params(prob)
     key = jax.random.PRNGKey(0)
     st = optimiser.init(key, gp, pop)
     st = optimiser.tell(st, st.pop, jnp.arange(pop, dtype=float))
@@ -102,7 +104,8 @@ def ga_overhead(prob: run.Problem, cfg: dict, pop: int) -> dict:
     return {"population": pop, "seconds": sec}
 
 
-def native_single(built: model.Built, n_steps: int) -> dict:
+def native_single(prob: run.Problem, n_steps: int) -> dict:
+    built = prob.setup.built
     m = built.mj
     d = mujoco.MjData(m)
     d.qpos[:], d.qvel[:] = built.qpos_init, built.qvel_init
@@ -121,11 +124,11 @@ jax.config.update("jax_compilation_cache_dir", sys.argv[1])
 jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
 jax.config.update("jax_persistent_cache_min_entry_size_bytes", -1)
 from swing_mjx import config, run
-cfg = config.load(None, json.loads(sys.argv[2]))
+cfg = config.load(sys.argv[4] or None, json.loads(sys.argv[2]))
 prob = run.make_problem(cfg)
 x = jax.numpy.tile(jax.numpy.asarray((prob.lo + prob.hi) / 2), (int(sys.argv[3]), 1))
 t1 = time.perf_counter()
-jax.block_until_ready(jax.jit(prob.evaluate)(x, prob.sim.default_params))
+jax.block_until_ready(jax.jit(run.evaluate, static_argnums=0)(prob, x, prob.default_params))
 t2 = time.perf_counter()
 import resource
 print(json.dumps({"import_build_s": t1 - t0, "compile_and_run_s": t2 - t1,
@@ -133,13 +136,14 @@ print(json.dumps({"import_build_s": t1 - t0, "compile_and_run_s": t2 - t1,
 """
 
 
-def compile_times(overrides: list[str], pop: int) -> dict:
-    """Cold compile, then warm start from the persistent cache, each in a fresh process."""
+def compile_times(path: str | None, overrides: list[str], pop: int) -> dict:
+    """Cold compile, then warm start from the persistent cache, each in a fresh process, of the
+    config at `path` (None: the defaults) with `overrides`."""
     with tempfile.TemporaryDirectory() as cache:
         res = {}
         for name in ("cold", "warm"):
             out = subprocess.run(
-                [sys.executable, "-c", _COMPILE_SNIPPET, cache, json.dumps(overrides), str(pop)],
+                [sys.executable, "-c", _COMPILE_SNIPPET, cache, json.dumps(overrides), str(pop), path or ""],
                 capture_output=True,
                 text=True,
                 check=True,
@@ -148,15 +152,9 @@ def compile_times(overrides: list[str], pop: int) -> dict:
     return res
 
 
-def run_bench(
-    cfg: dict, quick: bool = False, log: Callable[[str], None] = print, overrides: list[str] | None = None
-) -> dict:
-    pops = [64, 256, 1024] if quick else [64, 256, 1024, 4096]
-    horizons = [0.1, 0.2, 0.4] if not quick else [0.1, 0.4]
-    built = model.build(cfg)
-    prob = run.make_problem(cfg, simulate.make(built, cfg))
-    n_steps = prob.sim.n_steps
-    res: dict = {
+def _header(prob: run.Problem) -> dict:
+    sim = prob.cfg.sim
+    return {
         "machine": {
             "platform": platform.platform(),
             "processor": platform.processor() or platform.machine(),
@@ -171,45 +169,64 @@ def run_bench(
         },
         "date": time.strftime("%Y-%m-%d"),
         "model": {
-            "nq": built.mj.nq,
-            "dt": prob.sim.dt,
-            "horizon_s": cfg["sim"]["horizon"],
-            "n_steps": n_steps,
-            "integrator": cfg["sim"]["integrator"],
+            "nq": prob.setup.built.mj.nq,
+            "dt": prob.setup.dt,
+            "horizon_s": sim.horizon,
+            "n_steps": prob.setup.n_steps,
+            "integrator": sim.integrator,
         },
         "mjx": [],
         "native": [],
     }
+
+
+def _line(side: str, r: dict) -> str:
+    return (
+        f"{side:7s} P={r['population']:5d}: {r['seconds']:.3f} s  {r['swings_per_s']:9.1f} swings/s  "
+        f"{r['steps_per_s']:12.0f} steps/s"
+    )
+
+
+def _horizons(cfg: config.Config, horizons: list[float], log: Callable[[str], None]) -> list[dict]:
+    """How the MJX evaluation's cost grows with the horizon (P = 256, every generator on at 0)."""
+    out = []
+    for h in horizons:
+        c2 = config.merge(cfg, {"sim": {"horizon": h}, "timing": {"onset": [0.0, 0.0, 0.0, 0.0]}})
+        r = mjx_eval(run.make_problem(c2), 256, repeats=1)
+        r["horizon_s"] = h
+        log(f"mjx horizon {h:.2f} s P=256: {r['seconds']:.3f} s")
+        out.append(r)
+    return out
+
+
+def run_bench(
+    cfg: config.Config,
+    quick: bool = False,
+    log: Callable[[str], None] = print,
+    path: str | None = None,
+    overrides: list[str] | None = None,
+) -> dict:
+    """The benchmark of the config (loaded from `path` with `overrides`, which the compile-time
+    subprocesses load again)."""
+    pops = [64, 256, 1024] if quick else [64, 256, 1024, 4096]
+    prob = run.make_problem(cfg)
+    res = _header(prob)
     for p in pops:
-        r = mjx_eval(prob, p)
-        log(
-            f"mjx     P={p:5d}: {r['seconds']:.3f} s  {r['swings_per_s']:9.1f} swings/s  {r['steps_per_s']:12.0f} steps/s"
-        )
-        res["mjx"].append(r)
-        r = native_eval(built, cfg, prob, p, n_steps)
-        log(
-            f"native  P={p:5d}: {r['seconds']:.3f} s  {r['swings_per_s']:9.1f} swings/s  {r['steps_per_s']:12.0f} steps/s"
-        )
-        res["native"].append(r)
-    res["native_single_thread_c_step"] = native_single(built, 20000)
-    res["ga_overhead"] = ga_overhead(prob, cfg, pops[-1])
+        res["mjx"].append(mjx_eval(prob, p))
+        log(_line("mjx", res["mjx"][-1]))
+        res["native"].append(native_eval(prob, p))
+        log(_line("native", res["native"][-1]))
+    res["native_single_thread_c_step"] = native_single(prob, 20000)
+    res["ga_overhead"] = ga_overhead(prob, pops[-1])
     res["ga_overhead"]["fraction_of_evaluation"] = res["ga_overhead"]["seconds"] / res["mjx"][-1]["seconds"]
     big_m, big_n = res["mjx"][-1], res["native"][-1]
     res["ratio_mjx_over_native"] = big_m["steps_per_s"] / big_n["steps_per_s"]
     res["ratio_by_population"] = {
         str(a["population"]): a["steps_per_s"] / b["steps_per_s"] for a, b in zip(res["mjx"], res["native"])
     }
-    hp = 256
-    res["horizon_scaling"] = []
-    for h in horizons:
-        c2 = config.merge(cfg, {"sim": {"horizon": h}, "timing": {"onset": [0.0, 0.0, 0.0, 0.0]}})
-        pr = run.make_problem(c2)
-        r = mjx_eval(pr, hp, repeats=1)
-        r["horizon_s"] = h
-        log(f"mjx horizon {h:.2f} s P={hp}: {r['seconds']:.3f} s")
-        res["horizon_scaling"].append(r)
+    res["horizon_scaling"] = _horizons(cfg, [0.1, 0.4] if quick else [0.1, 0.2, 0.4], log)
     log("compile: cold and warm (persistent cache), fresh processes ...")
-    res["compile"] = compile_times(overrides or [], 64)
+    res["compile"] = compile_times(path, overrides or [], 64)
     res["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     return res
 

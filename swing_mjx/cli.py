@@ -30,6 +30,10 @@ def _quiet_imports() -> None:
         import mujoco.mjx  # noqa: F401
 
 
+def _log(s: str) -> None:
+    print(s, file=sys.stderr, flush=True)
+
+
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="swing-mjx", description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -70,15 +74,16 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     _host_devices()
     _quiet_imports()
-    from . import config, geometry, kinematics
+    from . import config, geometry, kinematics, objectives
 
     try:
         cfg = config.load(args.config, args.set)
-        geometry.derive(cfg["geometry"], config.segments(cfg), cfg["initial"]["q_deg"])
+        geometry.derive(cfg.geometry, cfg.segments, cfg.initial.q_deg)
         if args.cmd == "validate":
             cfg = config.merge(cfg, {"optimiser": {"objective": "validate"}})
-        if args.cmd in ("optimise", "validate") and cfg["optimiser"]["objective"] == "validate":
-            kinematics.from_config(cfg)
+        obj = objectives.get(cfg.optimiser.objective)
+        if args.cmd in ("optimise", "validate") and obj.uses_golfer:
+            kinematics.from_config(cfg.golfer)
         out = getattr(args, "out", None)
         if out is not None and out.exists() and not out.is_dir():
             raise config.ConfigError(f"--out '{out}': exists and is not a directory")
@@ -88,7 +93,7 @@ def main(argv: list[str] | None = None) -> int:
     from . import commands
 
     if args.cmd == "simulate":
-        return commands.simulate(cfg, args.out, args.json)
+        return commands.simulate_one(cfg, args.out, args.json)
     if args.cmd in ("optimise", "validate"):
         return commands.optimise(cfg, args.out, args.resume, args.json)
     if args.cmd == "sweep":
@@ -96,9 +101,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.cmd == "bench":
         from . import bench
 
-        res = bench.run_bench(
-            cfg, quick=args.quick, log=lambda s: print(s, file=sys.stderr, flush=True), overrides=args.set
-        )
+        res = bench.run_bench(cfg, quick=args.quick, log=_log, path=args.config, overrides=args.set)
         if args.json:
             print(json.dumps(res))
         else:

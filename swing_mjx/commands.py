@@ -10,20 +10,17 @@ import jax.numpy as jnp
 import mujoco
 import numpy as np
 
-from . import config, contributions, outcomes, plots, report, run
-from . import simulate as sim_mod
+from . import config, contributions, controls, outcomes, plots, report, run, simulate
 
 
 def _log(s: str) -> None:
     print(s, file=sys.stderr, flush=True)
 
 
-def config_member(cfg: dict) -> np.ndarray:
-    """The config's own timing vector (plus the scales for the validation objective)."""
-    x = sim_mod.timing_vector(cfg)
-    if cfg["optimiser"]["objective"] == "validate":
-        x = np.concatenate([x, [cfg["timing"]["tm_scale"], cfg["timing"]["omega_scale"]]])
-    return x
+def config_member(prob: run.Problem) -> np.ndarray:
+    """The config's own member: its [timing] value of each of the objective's genes."""
+    c = controls.from_config(prob.objective.controls, prob.cfg.timing)
+    return np.asarray(controls.ravel(c, xp=np))
 
 
 def skeleton_points(built, qpos: np.ndarray) -> np.ndarray:
@@ -41,9 +38,9 @@ def skeleton_points(built, qpos: np.ndarray) -> np.ndarray:
 def analyse(prob: run.Problem, x: np.ndarray) -> tuple[dict, tuple[np.ndarray, ...]]:
     """One member's report, with where its clubhead speed came from, and its full trajectory."""
     _, rep, _ = run.evaluate_member(prob, x)
-    timing, p = prob.member(jnp.asarray(x), prob.sim.default_params)
-    rows, qpos, qvel = (np.asarray(a) for a in prob.sim.trajectory(timing, p))
-    rep.update(contributions.report(prob.sim.built, rows, qpos, qvel, rep["impact_time_s"]))
+    timing, p = run.member(prob, jnp.asarray(x), prob.default_params)
+    rows, qpos, qvel = (np.asarray(a) for a in run.trajectory_jit(prob.setup, timing, p))
+    rep.update(contributions.report(prob.setup.built, rows, qpos, qvel, rep["impact_time_s"]))
     return rep, (rows, qpos, qvel)
 
 
@@ -55,26 +52,26 @@ def write_swing(
     rows, qpos, _ = traj
     t_imp = rep["impact_time_s"]
     n = len(rows) if t_imp is None else int(np.searchsorted(rows[:, 0], t_imp)) + 1
-    pts = skeleton_points(prob.sim.built, qpos[:n])
+    built = prob.setup.built
+    pts = skeleton_points(built, qpos[:n])
     np.savez_compressed(
         out / f"{name}trajectory.npz",
-        columns=np.array(sim_mod.COLUMNS),
+        columns=np.array(simulate.COLUMNS),
         samples=rows,
         qpos=qpos,
         skeleton=pts,
-        ball=prob.sim.built.ball,
+        ball=built.ball,
         impact_time_s=np.nan if t_imp is None else t_imp,
     )
     paths = plots.swing_figures(rows, out, t_imp)
-    paths.append(plots.strobe(pts, rows[:n, 0], prob.sim.built.ball, out))
+    paths.append(plots.strobe(pts, rows[:n, 0], built.ball, out))
     paths.append(plots.speed_sources(rep, out))
     return paths
 
 
-def simulate(cfg: dict, out: Path | None, as_json: bool) -> int:
+def simulate_one(cfg: config.Config, out: Path | None, as_json: bool) -> int:
     prob = run.make_problem(cfg)
-    x = config_member(cfg)
-    rep, traj = analyse(prob, x)
+    rep, traj = analyse(prob, config_member(prob))
     if as_json:
         print(json.dumps(rep))
     else:
@@ -88,7 +85,26 @@ def simulate(cfg: dict, out: Path | None, as_json: bool) -> int:
     return 0
 
 
-def optimise(cfg: dict, out: Path | None, resume: bool, as_json: bool) -> int:
+def _polish(prob: run.Problem, best: np.ndarray) -> dict | None:
+    opt = prob.cfg.optimiser
+    if opt.polish_steps <= 0:
+        return None
+    from . import polish
+
+    return polish.polish(prob, best, int(opt.polish_steps), opt.polish_lr, log=_log)
+
+
+def _save_optimum(out: Path, prob: run.Problem, res: dict, result: dict, traj, best: np.ndarray) -> None:
+    run.write_history(out / "history.csv", res["history"])
+    run.save_json(out / "best.json", result)
+    write_swing(out, prob, traj, result["report"])
+    plots.convergence(res["history"], out)
+    if prob.golfer is not None:
+        plots.golfer_fit(prob, best, out)
+    print(f"results in {out}/: best.json, history.csv, trajectory.npz, figures (fig6-9, strobe, convergence)")
+
+
+def optimise(cfg: config.Config, out: Path | None, resume: bool, as_json: bool) -> int:
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         saved = out / "config.toml"
@@ -97,49 +113,33 @@ def optimise(cfg: dict, out: Path | None, resume: bool, as_json: bool) -> int:
             return 2
         saved.write_text(config.to_toml(cfg))
     prob = run.make_problem(cfg)
-    res = run.optimise(cfg, out, resume, prob=prob, log=_log)
-    best = res["best_x"]
-    polish = None
-    if cfg["optimiser"]["polish_steps"] > 0:
-        from . import polish as pol
-
-        polish = pol.polish(
-            prob, best, int(cfg["optimiser"]["polish_steps"]), cfg["optimiser"]["polish_lr"], log=_log
-        )
-        if polish["improved"]:
-            best = polish["x"]
+    res = run.optimise(prob, out, resume, log=_log)
+    best, fitness = res["best_x"], float(res["best_f"])
+    polish = _polish(prob, best)
+    if polish is not None and polish["improved"]:
+        best, fitness = polish["x"], polish["fitness"]
     rep, traj = analyse(prob, best)
+    opt = cfg.optimiser
     result = {
-        "objective": cfg["optimiser"]["objective"],
+        "objective": opt.objective,
         "variables": dict(zip(prob.names, map(float, best))),
-        "fitness": float(res["best_f"]) if polish is None or not polish["improved"] else polish["fitness"],
+        "fitness": fitness,
         "ga_fitness": float(res["best_f"]),
-        "generations": int(cfg["optimiser"]["generations"]),
-        "population": int(cfg["optimiser"]["population"]),
+        "generations": int(opt.generations),
+        "population": int(opt.population),
         "report": rep,
     }
     if polish is not None:
         result["polish"] = {k: v for k, v in polish.items() if k != "x"}
     if prob.golfer is not None:
         result["golfer_fit_r2"] = dict(zip(("torso", "arm", "club"), map(float, prob.golfer.r2)))
-    if as_json:
-        print(json.dumps(result))
-    else:
-        print(report.format_report(rep))
+    print(json.dumps(result) if as_json else report.format_report(rep))
     if out is not None:
-        run.write_history(out / "history.csv", res["history"])
-        run.save_json(out / "best.json", result)
-        write_swing(out, prob, traj, rep)
-        plots.convergence(res["history"], out)
-        if prob.golfer is not None:
-            plots.golfer_fit(prob, best, out)
-        print(
-            f"results in {out}/: best.json, history.csv, trajectory.npz, figures (fig6-9, strobe, convergence)"
-        )
+        _save_optimum(out, prob, res, result, traj, best)
     return 0
 
 
-def sweep(cfg: dict, out: Path | None, quick: bool) -> int:
+def sweep(cfg: config.Config, out: Path | None, quick: bool) -> int:
     from . import sweep as sw
 
     return sw.run_sweep(cfg, out, quick, log=_log)

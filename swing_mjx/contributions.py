@@ -18,6 +18,7 @@ import mujoco
 import numpy as np
 
 from . import model
+from .names import JOINTS
 from .simulate import COL
 
 SOURCES = ("torso", "shoulder", "arm", "wrist", "shaft")
@@ -70,7 +71,7 @@ def report(
     dt = float(built.mj.opt.timestep)
     work = generator_work(rows, t_impact, dt)
     out: dict = {
-        "generator_work_j": {j: float(w) for j, w in zip(model.ARM_JOINTS, work)},
+        "generator_work_j": {j: float(w) for j, w in zip(JOINTS, work)},
         "address": model.address_summary(built),
     }
     if t_impact is None:

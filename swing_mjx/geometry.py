@@ -35,6 +35,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import config
+
 
 class GeometryError(ValueError):
     """A geometry reading that cannot be built (one line naming the choice)."""
@@ -85,43 +87,24 @@ def camera_axes(cam_pos: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np
     return right, np.cross(right, f)
 
 
-def torso_axis(g: dict) -> np.ndarray:
-    tilt = np.deg2rad(g["torso_tilt_deg"])
+def torso_axis(g: config.GeometryChoices) -> np.ndarray:
+    tilt = np.deg2rad(g.torso_tilt_deg)
     return np.array([0.0, -np.sin(tilt), np.cos(tilt)])
 
 
-def shoulder_axis_at_top(g: dict) -> np.ndarray:
+def shoulder_axis_at_top(g: config.GeometryChoices) -> np.ndarray:
     """`Sz` in the initial configuration (Q_Torso = 0), from the config's tilt, azimuth and pose."""
-    sz = direction(90.0 - g["shoulder_axis_tilt_deg"], g["shoulder_axis_azimuth_deg"])
-    if g["shoulder_axis_pose"] == "address":
-        sz = rot(torso_axis(g), np.deg2rad(g["address_torso_deg"])).T @ sz  # the torso-fixed axis, at the top
+    sz = direction(90.0 - g.shoulder_axis_tilt_deg, g.shoulder_axis_azimuth_deg)
+    if g.shoulder_axis_pose == "address":
+        sz = rot(torso_axis(g), np.deg2rad(g.address_torso_deg)).T @ sz  # the torso-fixed axis, at the top
     return sz
 
 
-def derive(g: dict, segments: dict, q_top_deg: list[float]) -> Geometry:
-    """Solve the geometry from the config's [geometry] choices and the top pose (deg)."""
-    tz = torso_axis(g)
-    half = segments["torso"]["length"] / 2
-    arm_len = segments["arm"]["length"]
-    reach = arm_len + sum(segments[b]["length"] for b in ("club_proximal", "club_mid1", "club_mid2"))
-    reach += segments["club_distal"]["cm"][2]  # shoulder -> clubhead point, wrist straight
-    q_s_top = np.deg2rad(q_top_deg[1])
-
-    q_t_a, q_a_a = np.deg2rad(g["address_torso_deg"]), np.deg2rad(g["address_q_arm_deg"])
-    r_t = rot(tz, q_t_a)
-    sz = shoulder_axis_at_top(g)
-    a_top = direction(g["top_arm_elevation_deg"], g["top_arm_azimuth_deg"])
-    perp = sz - (a_top @ sz) * a_top
-    if np.linalg.norm(perp) < 1e-6:
-        raise GeometryError(
-            "geometry: the top arm (top_arm_elevation_deg, top_arm_azimuth_deg) lies along Sz "
-            "(shoulder_axis_*), so wrist_axis_deg has no reference"
-        )
-    arm0 = rot(sz, -q_s_top) @ a_top  # arm direction at Q_Shoulder = 0
-    w_top = rot(a_top, np.deg2rad(g["wrist_axis_deg"])) @ unit(perp)
-    w0 = rot(sz, -q_s_top) @ w_top
-
-    # Address: torso turned, arm rolled, wrist straight; Q_Shoulder where the arm points lowest.
+def _address_shoulder(
+    r_t: np.ndarray, sz: np.ndarray, arm0: np.ndarray, q_s_top: float
+) -> tuple[float, np.ndarray]:
+    """Address: torso turned (`r_t`), arm rolled, wrist straight; Q_Shoulder (after the top) where
+    the arm points lowest, and the arm's direction there."""
     grid = np.deg2rad(np.arange(0.0, 360.0, 0.25))
     z = np.array([(r_t @ rot(sz, q) @ arm0)[2] for q in grid])
     q_s_a = float(grid[np.argmin(z)])
@@ -133,23 +116,50 @@ def derive(g: dict, segments: dict, q_top_deg: list[float]) -> Geometry:
             "geometry: at the address the arm's lowest point is behind the golfer (y > 0); "
             "this shoulder_axis_* with this top arm (top_arm_*) cannot reach a ball in front"
         )
+    return q_s_a, a_addr
+
+
+def derive(g: config.GeometryChoices, segments: config.Segments, q_top_deg: tuple[float, ...]) -> Geometry:
+    """Solve the geometry from the config's [geometry] choices and the top pose (deg)."""
+    tz = torso_axis(g)
+    half = segments.torso.length / 2
+    arm_len = segments.arm.length
+    reach = arm_len + sum(segments.of(b).length for b in ("club_proximal", "club_mid1", "club_mid2"))
+    reach += segments.club_distal.cm[2]  # shoulder -> clubhead point, wrist straight
+    q_s_top = np.deg2rad(q_top_deg[1])
+
+    q_t_a, q_a_a = np.deg2rad(g.address_torso_deg), np.deg2rad(g.address_q_arm_deg)
+    r_t = rot(tz, q_t_a)
+    sz = shoulder_axis_at_top(g)
+    a_top = direction(g.top_arm_elevation_deg, g.top_arm_azimuth_deg)
+    perp = sz - (a_top @ sz) * a_top
+    if np.linalg.norm(perp) < 1e-6:
+        raise GeometryError(
+            "geometry: the top arm (top_arm_elevation_deg, top_arm_azimuth_deg) lies along Sz "
+            "(shoulder_axis_*), so wrist_axis_deg has no reference"
+        )
+    arm0 = rot(sz, -q_s_top) @ a_top  # arm direction at Q_Shoulder = 0
+    w_top = rot(a_top, np.deg2rad(g.wrist_axis_deg)) @ unit(perp)
+    w0 = rot(sz, -q_s_top) @ w_top
+
+    q_s_a, a_addr = _address_shoulder(r_t, sz, arm0, q_s_top)
 
     # Club frame at the address: shaft toward the head, back of the face toward -x (face square).
     z_c = a_addr
     back = np.array([-1.0, 0.0, 0.0])
     y_c = unit(back - (back @ z_c) * z_c)
     club_addr = np.column_stack([np.cross(y_c, z_c), y_c, z_c])
-    sign = int(g["arm_rotation_sign"])
+    sign = int(g.arm_rotation_sign)
     r_chain = r_t @ rot(sz, q_s_a) @ rot(arm0, sign * q_a_a)
     club0 = r_chain.T @ club_addr
-    loft = np.deg2rad(g["club_loft_deg"])
+    loft = np.deg2rad(g.club_loft_deg)
     face_normal = club_addr.T @ np.array([np.cos(loft), 0.0, np.sin(loft)])
 
     # Hub height: the clubhead point at the address sits at ball_height.
     shoulder_rel = half * (rot(tz, -np.pi / 2) @ np.array([1.0, 0.0, 0.0]))
     rc_rel = r_t @ shoulder_rel + reach * a_addr  # from the hub, at the address
-    hub = np.array([0.0, 0.0, g["ball_height"] - rc_rel[2]])
-    ball = hub + rc_rel + np.asarray(g["ball_offset"], float)
+    hub = np.array([0.0, 0.0, g.ball_height - rc_rel[2]])
+    ball = hub + rc_rel + np.asarray(g.ball_offset, float)
     shoulder = hub + shoulder_rel
     return Geometry(
         hub=hub,

@@ -18,6 +18,8 @@ from pathlib import Path
 import numpy as np
 from scipy.signal import butter, filtfilt
 
+from . import config
+
 HEADER = ("time (s)", "torso (deg)", "arm (deg)", "club (deg)")
 
 
@@ -104,14 +106,11 @@ def load(path: str | Path, cutoff_hz: float, degree: int, start: str = "torso") 
     return fit(t, ang, cutoff_hz, degree, start)
 
 
-def from_config(cfg: dict) -> GolferFit:
+def from_config(g: config.Golfer) -> GolferFit:
     """The config's golfer (`[golfer]`), fitted; ConfigError if none is named."""
-    from .config import ConfigError
-
-    g = cfg["golfer"]
-    if not g["csv"]:
-        raise ConfigError("config key 'golfer.csv': the validation run needs a golfer file (got '')")
-    return load(g["csv"], g["cutoff_hz"], g["poly_degree"], g["start"])
+    if not g.csv:
+        raise config.ConfigError("config key 'golfer.csv': the validation run needs a golfer file (got '')")
+    return load(g.csv, g.cutoff_hz, g.poly_degree, g.start)
 
 
 def write_csv(path: str | Path, t: np.ndarray, ang: np.ndarray, comment: str = "") -> None:

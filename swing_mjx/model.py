@@ -18,27 +18,15 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from . import config, geometry, shaft
-
-ARM_JOINTS = ("torso", "shoulder", "arm", "wrist")
-SHAFT_JOINTS = ("s1x", "s1y", "s2x", "s2y", "s3x", "s3y")
-CLUB_BODIES = ("club_proximal", "club_mid1", "club_mid2", "club_distal")
-WRIST_OFFSET = np.pi  # Q_Wrist = qpos_wrist + pi
-
-
-def _v(a) -> str:
-    return " ".join(f"{x:.9g}" for x in np.asarray(a, float).ravel())
+from . import club, config, geometry, shaft
+from .club import vec as _v
+from .names import JOINTS, PAPER_OFFSET, SHAFT_JOINTS
 
 
 def _quat(r: np.ndarray) -> np.ndarray:
     q = np.zeros(4)
     mujoco.mju_mat2Quat(q, np.asarray(r, float).ravel())
     return q
-
-
-def _inertial(seg: dict, pos=None) -> str:
-    cm = seg["cm"] if pos is None else pos
-    return f'<inertial pos="{_v(cm)}" mass="{seg["mass"]:.9g}" diaginertia="{_v(seg["inertia"])}"/>'
 
 
 @dataclass(frozen=True)
@@ -61,33 +49,13 @@ class Built:
     c: np.ndarray  # shaft joint damping (N m s/rad)
 
 
-def shaft_bodies(seg: dict, rigid: bool = False) -> str:
-    """Club_Mid1, Club_Mid2, Club_Distal nested, each on a two-axis shaft joint (none if rigid)."""
-    lens = [seg[b]["length"] for b in CLUB_BODIES]
-
-    def nested(i: int) -> str:
-        if i == len(CLUB_BODIES):
-            return ""
-        name = CLUB_BODIES[i]
-        joints = (
-            ""
-            if rigid
-            else (
-                f'<joint name="s{i}x" type="hinge" axis="1 0 0"/><joint name="s{i}y" type="hinge" axis="0 1 0"/>'
-            )
-        )
-        return f'<body name="{name}" pos="0 0 {lens[i - 1]:.9g}">{joints}{_inertial(seg[name])}{nested(i + 1)}</body>'
-
-    return nested(1)
-
-
-def mjcf(cfg: dict, g: geometry.Geometry, rigid: bool) -> str:
-    seg = config.segments(cfg)
+def mjcf(cfg: config.Config, g: geometry.Geometry, rigid: bool) -> str:
+    seg = cfg.segments
     torso_rot = np.column_stack([[1.0, 0.0, 0.0], np.cross(g.tz, [1.0, 0.0, 0.0]), g.tz])  # z along Tz
     x_arm = g.sz - np.dot(g.sz, g.arm_dir) * g.arm_dir
     x_arm /= np.linalg.norm(x_arm)
     arm_rot = np.column_stack([x_arm, np.cross(g.arm_dir, x_arm), g.arm_dir])
-    club = g.club_rot
+    club_rot = g.club_rot
 
     def rel(parent_rot, parent_pos, child_rot, child_pos):
         return (
@@ -97,34 +65,35 @@ def mjcf(cfg: dict, g: geometry.Geometry, rigid: bool) -> str:
 
     tp, tq = g.hub, _quat(torso_rot)
     ap, aq = rel(torso_rot, g.hub, arm_rot, g.shoulder)
-    cp, cq = rel(arm_rot, g.shoulder, club, g.wrist)
+    cp, cq = rel(arm_rot, g.shoulder, club_rot, g.wrist)
     sz_local = arm_rot.T @ g.sz
-    integ = {"euler": "Euler", "rk4": "RK4", "implicitfast": "implicitfast"}[cfg["sim"]["integrator"]]
+    sim = cfg.sim
+    integ = {"euler": "Euler", "rk4": "RK4", "implicitfast": "implicitfast"}[sim.integrator]
 
     return f"""<mujoco model="swing_mjx">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="{cfg["sim"]["dt"]:.9g}" gravity="0 0 {-cfg["sim"]["gravity"]:.9g}"
+  <option timestep="{sim.dt:.9g}" gravity="0 0 {-sim.gravity:.9g}"
           integrator="{integ}">
     <flag contact="disable"/>
   </option>
   <worldbody>
     <body name="torso" pos="{_v(tp)}" quat="{_v(tq)}">
       <joint name="torso" type="hinge" axis="0 0 1"/>
-      {_inertial(seg["torso"], pos=[0, 0, 0])}
+      {club.inertial(seg.torso, pos=[0, 0, 0])}
       <body name="arm" pos="{_v(ap)}" quat="{_v(aq)}">
         <joint name="shoulder" type="hinge" axis="{_v(sz_local)}"/>
         <joint name="arm" type="hinge" axis="0 0 {g.arm_sign}"/>
-        {_inertial(seg["arm"])}
+        {club.inertial(seg.arm)}
         <body name="club_proximal" pos="{_v(cp)}" quat="{_v(cq)}">
-          <joint name="wrist" type="hinge" axis="{_v(club.T @ g.wrist_axis)}"/>
-          {_inertial(seg["club_proximal"])}
-          {shaft_bodies(seg, rigid)}
+          <joint name="wrist" type="hinge" axis="{_v(club_rot.T @ g.wrist_axis)}"/>
+          {club.inertial(seg.club_proximal)}
+          {club.shaft_bodies(seg, rigid)}
         </body>
       </body>
     </body>
   </worldbody>
   <actuator>
-    {"".join(f'<motor name="{j}" joint="{j}"/>' for j in ARM_JOINTS)}
+    {"".join(f'<motor name="{j}" joint="{j}"/>' for j in JOINTS)}
   </actuator>
 </mujoco>
 """
@@ -133,42 +102,42 @@ def mjcf(cfg: dict, g: geometry.Geometry, rigid: bool) -> str:
 def paper_q_to_qpos(q: np.ndarray, nq: int) -> np.ndarray:
     qpos = np.zeros(nq)
     qpos[:4] = q
-    qpos[3] -= WRIST_OFFSET
+    qpos[:4] -= PAPER_OFFSET
     return qpos
 
 
-def build(cfg: dict) -> Built:
+def build(cfg: config.Config) -> Built:
     """Compile the model for a config; shaft stiffness calibrated from its flex (see shaft.py)."""
-    rigid = cfg["shaft"]["flex"] == "rigid"
-    g = geometry.derive(cfg["geometry"], config.segments(cfg), cfg["initial"]["q_deg"])
+    rigid = cfg.shaft.flex == "rigid"
+    g = geometry.derive(cfg.geometry, cfg.segments, cfg.initial.q_deg)
     m = mujoco.MjModel.from_xml_string(mjcf(cfg, g, rigid))
     k = np.zeros(len(SHAFT_JOINTS))
     c = np.zeros(len(SHAFT_JOINTS))
     if not rigid:
-        k, c, _ = shaft.calibrate(cfg)
+        k, c, _ = shaft.calibrate(cfg.shaft, cfg.segments)
         for i, name in enumerate(SHAFT_JOINTS):
             j = m.joint(name).id
             m.jnt_stiffness[j] = k[i]
             m.dof_damping[m.jnt_dofadr[j]] = c[i]
-    seg = config.segments(cfg)
-    cam = cfg["camera"]
-    target = np.asarray(cam["target"])
-    cam_pos = np.array([target[0], target[1] - cam["distance"], cam["height"]])
+    seg = cfg.segments
+    cam = cfg.camera
+    target = np.asarray(cam.target)
+    cam_pos = np.array([target[0], target[1] - cam.distance, cam.height])
     cam_right, cam_up = geometry.camera_axes(cam_pos, target)
-    q0 = np.deg2rad(cfg["initial"]["q_deg"])
+    q0 = np.deg2rad(cfg.initial.q_deg)
     qvel = np.zeros(m.nv)
-    qvel[0] = cfg["initial"]["torso_speed"]
+    qvel[0] = cfg.initial.torso_speed
     return Built(
         mj=m,
         geom=g,
         rigid=rigid,
         ball=g.ball,
-        head_depth=seg["club_distal"]["cm"][2],
+        head_depth=seg.club_distal.cm[2],
         face_normal=g.face_normal,
         qpos_init=paper_q_to_qpos(q0, m.nq),
         qvel_init=qvel,
         address_q=np.deg2rad(g.address_q_deg),
-        hosel_depth=seg["club_distal"]["length"],
+        hosel_depth=seg.club_distal.length,
         cam_right=cam_right,
         cam_up=cam_up,
         k=k,
@@ -182,5 +151,5 @@ def address_summary(built: Built) -> dict:
     return {
         "hub_height_m": float(g.hub[2]),
         "ball_m": [float(x) for x in built.ball],
-        "q_deg": dict(zip(ARM_JOINTS, map(float, g.address_q_deg))),
+        "q_deg": dict(zip(JOINTS, map(float, g.address_q_deg))),
     }

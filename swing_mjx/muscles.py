@@ -27,7 +27,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .config import JOINTS
+from . import config
+from .names import JOINTS
 
 
 @jax.tree_util.register_dataclass
@@ -43,13 +44,9 @@ class MuscleParams:
     eccentric_max: jax.Array
 
     @staticmethod
-    def from_config(cfg: dict) -> MuscleParams:
-        from .config import muscles
-
-        mus = muscles(cfg)
-
+    def from_config(mus: config.Muscles) -> MuscleParams:
         def col(k: str) -> jax.Array:
-            return jnp.asarray([mus[j][k] for j in JOINTS], dtype=float)
+            return jnp.asarray([getattr(mus.of(j), k) for j in JOINTS], dtype=float)
 
         return MuscleParams(
             tm=col("tm"),
@@ -57,7 +54,7 @@ class MuscleParams:
             tau_deact=col("tau_deact"),
             omega_max=col("omega_max"),
             gamma=col("gamma"),
-            eccentric_max=jnp.asarray(cfg["muscles"]["eccentric_max"], dtype=float),
+            eccentric_max=jnp.asarray(mus.eccentric_max, dtype=float),
         )
 
 

@@ -13,43 +13,43 @@ import os
 import mujoco
 import numpy as np
 
-from . import model, muscles, outcomes
+from . import config, controls, model, muscles, outcomes
+from .names import PAPER_OFFSET
 from .simulate import NS
-
-WRIST_OFFSET = np.array([0.0, 0.0, 0.0, model.WRIST_OFFSET])
 
 
 class _Law:
-    """Muscle law and wrist stop in numpy, for a batch of timing vectors (P, 8)."""
+    """Muscle law and wrist stop in numpy, for one member or a batch (leading axes)."""
 
-    def __init__(self, cfg: dict, tm_scale: float = 1.0, omega_scale: float = 1.0):
-        self.p = muscles.numpy_params(muscles.MuscleParams.from_config(cfg))
-        pas = cfg["passive"]
-        self.stop = (np.deg2rad(pas["wrist_min_deg"]), pas["wrist_stop_stiffness"], pas["wrist_stop_damping"])
-        self.tm_scale, self.omega_scale = tm_scale, omega_scale
+    def __init__(self, cfg: config.Config, c: controls.Controls):
+        self.p = muscles.numpy_params(muscles.MuscleParams.from_config(cfg.muscles))
+        pas = cfg.passive
+        self.stop = (np.deg2rad(pas.wrist_min_deg), pas.wrist_stop_stiffness, pas.wrist_stop_damping)
+        timing, over = controls.split(c)
+        self.onset, self.duration = np.asarray(timing.onset), np.asarray(timing.duration)
+        self.tm_scale = np.asarray(over.get("tm_scale", cfg.timing.tm_scale))[..., None]
+        self.omega_scale = np.asarray(over.get("omega_scale", cfg.timing.omega_scale))[..., None]
 
-    def __call__(self, t, q, qd, timing):
-        tau = muscles.torque(
-            t, qd, timing[..., :4], timing[..., 4:8], self.p, self.tm_scale, self.omega_scale, xp=np
-        )
+    def __call__(self, t, q, qd):
+        tau = muscles.torque(t, qd, self.onset, self.duration, self.p, self.tm_scale, self.omega_scale, xp=np)
         ctrl = tau.copy()
         ctrl[..., 3] += muscles.wrist_stop(q[..., 3], qd[..., 3], *self.stop, xp=np)
         return tau, ctrl
 
 
 def trajectory(
-    built: model.Built, cfg: dict, timing: np.ndarray, n_steps: int
+    built: model.Built, cfg: config.Config, c: controls.Controls, n_steps: int
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Rows as in simulate.COLUMNS, qpos and qvel (each row the state at t_k) of one swing on the
-    C engine."""
+    """Rows as in simulate.COLUMNS, qpos and qvel (each row the state at t_k) of one swing with
+    genes `c` (scales not among them from the config's [timing]) on the C engine."""
     m = built.mj
     d = mujoco.MjData(m)
     d.qpos[:], d.qvel[:] = built.qpos_init, built.qvel_init
-    c = outcomes.consts_from(built)
-    law = _Law(cfg, cfg["timing"]["tm_scale"], cfg["timing"]["omega_scale"])
+    oc = outcomes.consts_from(built)
+    law = _Law(cfg, c)
 
     def momentum() -> np.ndarray:
-        return outcomes.club_momentum(d.cvel, d.xipos, d.subtree_com, c, xp=np)
+        return outcomes.club_momentum(d.cvel, d.xipos, d.subtree_com, oc, xp=np)
 
     mujoco.mj_forward(m, d)
     mom_prev = momentum()
@@ -57,29 +57,30 @@ def trajectory(
     qpos, qvel = np.zeros((n_steps, m.nq)), np.zeros((n_steps, m.nv))
     for k in range(n_steps):
         qpos[k], qvel[k] = d.qpos, d.qvel
-        t, q, qd = d.time, d.qpos[:4] + WRIST_OFFSET, d.qvel[:4].copy()
-        tau, ctrl = law(t, q, qd, timing)
+        t, q, qd = d.time, d.qpos[:4] + PAPER_OFFSET, d.qvel[:4].copy()
+        tau, ctrl = law(t, q, qd)
         d.ctrl[:] = ctrl
         mujoco.mj_step(m, d)
-        s = outcomes.sample(d.xpos, d.xmat, d.cvel, d.subtree_com, c, xp=np)
+        s = outcomes.sample(d.xpos, d.xmat, d.cvel, d.subtree_com, oc, xp=np)
         mom = momentum()
-        radial = outcomes.radial_force(mom, mom_prev, m.opt.timestep, d.xmat, c)
+        radial = outcomes.radial_force(mom, mom_prev, m.opt.timestep, d.xmat, oc)
         mom_prev = mom
         rows[k] = np.concatenate([[t], np.rad2deg(q), qd, tau, s, [radial]])
     return rows, qpos, qvel
 
 
 def population_rollout(
-    built: model.Built, cfg: dict, timings: np.ndarray, n_steps: int, threads: int | None = None
+    built: model.Built, cfg: config.Config, c: controls.Controls, n_steps: int, threads: int | None = None
 ) -> np.ndarray:
-    """Final states (P, nstate) of a population, stepped together with `mujoco.rollout`."""
+    """Final states (P, nstate) of a population with genes `c` (leading axis P), stepped together
+    with `mujoco.rollout`."""
     from mujoco import rollout
 
     m = built.mj
-    p_size = timings.shape[0]
+    law = _Law(cfg, c)
+    p_size = law.onset.shape[0]
     threads = threads or os.cpu_count() or 1
     datas = [mujoco.MjData(m) for _ in range(threads)]
-    law = _Law(cfg)
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     d = mujoco.MjData(m)
     d.qpos[:], d.qvel[:] = built.qpos_init, built.qvel_init
@@ -94,9 +95,9 @@ def population_rollout(
     with rollout.Rollout(nthread=threads) as r:
         for _ in range(n_steps):
             t = state[0, 0]
-            q = state[:, 1 : 1 + 4] + WRIST_OFFSET
+            q = state[:, 1 : 1 + 4] + PAPER_OFFSET
             qd = state[:, 1 + nq : 1 + nq + 4]
-            _, ctrl = law(t, q, qd, timings)
+            _, ctrl = law(t, q, qd)
             r.rollout(
                 models,
                 datas,

@@ -1,46 +1,120 @@
-"""Objectives of the paper's two optimisations (MacKenzie & Sprigings 2009, secs. 2.5-2.6).
+"""Objectives of the paper's two optimisations (MacKenzie & Sprigings 2009, secs. 2.5-2.6), chosen
+once by name from a registry (`OBJECTIVES`, config `optimiser.objective`).
+
+An `Objective` names its genes (a controls class), the unit of its fitness, the fitness of one
+streamed `Summary` (higher is better) and what it adds to a swing's report. Adding an objective is
+one `register` call.
 
 * speed: `Gx` clubhead speed at impact minus penalties (all in m/s), to maximise. The penalties
   are graded so the search can climb out of a bad region: the wrist passing too close to (or
   through) the chest, the face not square at impact, missing the ball (distance of the clubhead
   point from the ball in the ball's plane; also the clubhead going below the ground), joints beyond
   a human range, and no impact at all (a constant plus the distance the clubhead stayed short of the
-  ball's plane). Diverged or non-finite swings score `WORST`, never better than any finite one.
-* validate: RMSE (deg) between the model's camera-projected angles and a golfer's fitted curves;
-  see kinematics.py.
+  ball's plane).
+* validate: minus the RMSE (deg) between the model's camera-projected angles and a golfer's fitted
+  curves (kinematics.py), with the scales of Tm and omega_max among the genes.
+
+Diverged or non-finite swings score `WORST`, never better than any finite one (`score`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
+
 import jax
 import jax.numpy as jnp
+import numpy as np
 
+from . import config, controls
 from .simulate import COL, Summary
 
 WORST = -1.0e6
 
 
-def penalties(s: Summary, ball: jax.Array, pen: dict) -> dict[str, jax.Array]:
+@dataclass(frozen=True)
+class Objective:
+    name: str
+    controls: type  # the genes: controls.Timing or controls.ScaledTiming
+    unit: str  # of the fitness, for progress lines and reports
+    fitness: Callable[[Summary, jax.Array, config.Penalty], jax.Array]  # (summary, ball, penalty)
+    uses_golfer: bool = False  # needs the golfer reference (config `golfer.csv`)
+    extra: Callable[[Summary], dict] | None = None  # what it adds to a swing's report
+
+
+OBJECTIVES: dict[str, Objective] = {}
+
+
+def register(obj: Objective) -> Objective:
+    OBJECTIVES[obj.name] = obj
+    return obj
+
+
+def get(name: str) -> Objective:
+    """The registered objective, or a ConfigError naming the known ones."""
+    if name not in OBJECTIVES:
+        known = ", ".join(sorted(OBJECTIVES))
+        raise config.ConfigError(
+            f"config key 'optimiser.objective': unknown objective (got {name!r}; known: {known})"
+        )
+    return OBJECTIVES[name]
+
+
+def range_excess_deg(s: Summary, pen: config.Penalty) -> jax.Array:
+    """The worst excursion (deg) of any joint beyond the human range, up to impact."""
+    lo, hi = jnp.deg2rad(jnp.asarray(pen.q_min_deg)), jnp.deg2rad(jnp.asarray(pen.q_max_deg))
+    return jnp.rad2deg(jnp.max(jnp.maximum(jnp.maximum(lo - s.q_min, s.q_max - hi), 0.0)))
+
+
+def penalties(s: Summary, ball: jax.Array, pen: config.Penalty) -> dict[str, jax.Array]:
     """Each penalty (m/s, >= 0) of one swing."""
     at = s.at_impact
     miss = jnp.sqrt((at[COL["rc_y"]] - ball[1]) ** 2 + (at[COL["rc_z"]] - ball[2]) ** 2)
-    miss = jnp.maximum(miss - pen["miss_tolerance"], 0.0) + jnp.maximum(-s.rc_z_min, 0.0)
-    face = jnp.maximum(jnp.abs(at[COL["face"]]) - pen["face_tolerance_deg"], 0.0)
+    miss = jnp.maximum(miss - pen.miss_tolerance, 0.0) + jnp.maximum(-s.rc_z_min, 0.0)
+    face = jnp.maximum(jnp.abs(at[COL["face"]]) - pen.face_tolerance_deg, 0.0)
+    chest = jnp.maximum(pen.arm_torso_clearance - s.chest_gap_min, 0.0)
     hit = s.impact
     return {
-        "miss": jnp.where(hit, pen["miss_per_m"] * miss, 0.0),
-        "face": jnp.where(hit, pen["face_per_deg"] * face, 0.0),
-        "arm_torso": pen["arm_torso_per_m"] * s.chest_violation,
-        "range": pen["range_per_deg"] * s.range_excess_deg,
+        "miss": jnp.where(hit, pen.miss_per_m * miss, 0.0),
+        "face": jnp.where(hit, pen.face_per_deg * face, 0.0),
+        "arm_torso": pen.arm_torso_per_m * chest,
+        "range": pen.range_per_deg * range_excess_deg(s, pen),
         "no_impact": jnp.where(
-            hit, 0.0, pen["no_impact"] + pen["miss_per_m"] * jnp.maximum(ball[0] - s.rc_x_max, 0.0)
+            hit, 0.0, pen.no_impact + pen.miss_per_m * jnp.maximum(ball[0] - s.rc_x_max, 0.0)
         ),
     }
 
 
-def speed_fitness(s: Summary, ball: jax.Array, pen: dict) -> tuple[jax.Array, dict[str, jax.Array]]:
-    """Fitness (m/s, higher is better) and its penalties; non-finite swings get WORST."""
-    p = penalties(s, ball, pen)
-    gx = jnp.where(s.impact, s.at_impact[COL["v_x"]], 0.0)
-    f = gx - sum(p.values())
-    return jnp.where(s.finite & jnp.isfinite(f), f, WORST), p
+def gx(s: Summary) -> jax.Array:
+    """Gx (m/s) at impact, 0 without one."""
+    return jnp.where(s.impact, s.at_impact[COL["v_x"]], 0.0)
+
+
+def speed(s: Summary, ball: jax.Array, pen: config.Penalty) -> jax.Array:
+    return gx(s) - sum(penalties(s, ball, pen).values())
+
+
+def rmse_deg(s: Summary) -> jax.Array:
+    """Per-angle RMSE (deg) of torso, arm and club against the golfer reference."""
+    return jnp.sqrt(s.sse / jnp.maximum(s.n_ref, 1))
+
+
+def validate(s: Summary, ball: jax.Array, pen: config.Penalty) -> jax.Array:
+    return -jnp.sqrt(jnp.sum(s.sse) / jnp.maximum(3 * s.n_ref, 1))
+
+
+def _rmse_report(s: Summary) -> dict:
+    r = np.asarray(rmse_deg(s))
+    return {"rmse_deg": {"torso": float(r[0]), "arm": float(r[1]), "club": float(r[2])}}
+
+
+SPEED = register(Objective("speed", controls.Timing, "m/s", speed))
+VALIDATE = register(
+    Objective("validate", controls.ScaledTiming, "-RMSE deg", validate, uses_golfer=True, extra=_rmse_report)
+)
+
+
+def score(obj: Objective, s: Summary, ball: jax.Array, pen: config.Penalty) -> jax.Array:
+    """The objective's fitness, `WORST` for a swing that diverged or went non-finite."""
+    f = obj.fitness(s, ball, pen)
+    return jnp.where(s.finite & jnp.isfinite(f), f, WORST)

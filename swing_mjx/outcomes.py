@@ -22,6 +22,8 @@ from dataclasses import dataclass
 import jax.numpy as jnp
 import numpy as np
 
+from .names import CLUB_BODIES
+
 # fields of the per-instant sample vector, in order
 FIELDS = (
     "rc_x",
@@ -40,7 +42,6 @@ FIELDS = (
     "ang_club",
     "chest_gap",
 )
-IDX = {k: i for i, k in enumerate(FIELDS)}
 
 
 @dataclass(frozen=True)
@@ -64,8 +65,6 @@ class Consts:
 
 
 def consts_from(built) -> Consts:
-    from .model import CLUB_BODIES  # model imports this module
-
     m = built.mj
     club = np.array([m.body(b).id for b in CLUB_BODIES])
     return Consts(

@@ -202,8 +202,10 @@ def golfer_fit(prob, x: np.ndarray, out: Path) -> Path:
     import jax.numpy as jnp
 
     g = prob.golfer
-    timing, p = prob.member(jnp.asarray(x), prob.sim.default_params)
-    rows, _, _ = prob.sim.trajectory(timing, p)
+    from . import run
+
+    timing, p = run.member(prob, jnp.asarray(x), prob.default_params)
+    rows, _, _ = run.trajectory_jit(prob.setup, timing, p)
     r = _upto(np.asarray(rows), g.t_end)
     fig, ax = plt.subplots(figsize=(7, 5))
     for k, (key, lab) in enumerate((("ang_torso", "torso"), ("ang_arm", "arm"), ("ang_club", "club"))):
@@ -211,6 +213,15 @@ def golfer_fit(prob, x: np.ndarray, out: Path) -> Path:
         model = fit + (np.mod(r[:, COL[key]] - fit + 180.0, 360.0) - 180.0)
         line = ax.plot(r[:, COL["t"]], model, label=f"model {lab}")[0]
         ax.plot(g.t, g.raw[:, k], ".", ms=2, color=line.get_color(), alpha=0.4, label=f"golfer {lab} (raw)")
+        ax.plot(
+            g.t,
+            g.angles[:, k],
+            "-",
+            color=line.get_color(),
+            lw=0.6,
+            alpha=0.6,
+            label=f"golfer {lab} (filtered)",
+        )
         ax.plot(
             g.t, np.polyval(g.coef[k], g.t), "--", color=line.get_color(), lw=1, label=f"fit R2={g.r2[k]:.4f}"
         )

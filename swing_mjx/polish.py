@@ -15,15 +15,16 @@ import jax.numpy as jnp
 import numpy as np
 import optax
 
+from . import run
 from .run import Problem
 
 
 def polish(prob: Problem, x0: np.ndarray, steps: int, lr: float, log: Callable[[str], None] = print) -> dict:
-    base = prob.sim.default_params
+    base = prob.default_params
     lo, hi = jnp.asarray(prob.lo), jnp.asarray(prob.hi)
 
     def fitness(x):
-        f, _, _ = prob.evaluate(x[None, :], base)
+        f, _, _ = run.evaluate(prob, x[None, :], base)
         return f[0]
 
     value_and_grad = jax.jit(jax.value_and_grad(fitness))

@@ -14,6 +14,7 @@ the sum of each target's shortfall in its own unit scale, 0 when every target is
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -21,7 +22,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import config, contributions, model, native, optimiser, run, simulate
+from . import config, contributions, controls, model, native, optimiser, run, simulate
+from .names import JOINTS
 
 
 @dataclass(frozen=True)
@@ -64,7 +66,7 @@ def measures(result: dict) -> dict[str, float]:
     v = r["clubhead_velocity_mps"]
     split = r.get("velocity_contribution_mps") or {}
     d = r["shaft_deflection_cm"]
-    on = [x[f"onset_{j}"] for j in model.ARM_JOINTS]
+    on = [x[f"onset_{j}"] for j in JOINTS]
     inversion = max(on[0] - on[1], 0.0) + max(on[1] - min(on[2], on[3]), 0.0)
     return {
         "gx_mps": v[0],
@@ -98,7 +100,7 @@ def score(m: dict[str, float]) -> float:
     return float(sum(shortfalls(m).values()))
 
 
-def build_reading(cfg: dict, choices: dict) -> tuple[dict, model.Built]:
+def build_reading(cfg: config.Config, choices: dict) -> tuple[config.Config, model.Built]:
     """The config with one reading's [geometry] choices, and its compiled model.
     Raises config.ConfigError or geometry.GeometryError for a reading that cannot be built."""
     c = config.merge(cfg, {"geometry": choices})
@@ -128,13 +130,13 @@ def optimise_readings(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Best member (R, n) and fitness (R,) of each of R readings (`geo` with leading R) after
     `generations` generations of the GA, run side by side (one compiled evaluation)."""
-    gp = run.ga_params(prob.cfg, prob)
+    gp = run.ga_params(prob)
     n_read = jax.tree_util.tree_leaves(geo)[0].shape[0]
-    base = dataclasses.replace(simulate.broadcast(prob.sim.default_params, n_read), geometry=geo)
+    base = dataclasses.replace(simulate.broadcast(prob.default_params, n_read), geometry=geo)
 
     @jax.jit
     def evaluate_tell(st, x, b):
-        f, _, _ = jax.vmap(prob.evaluate)(x, b)
+        f, _, _ = jax.vmap(functools.partial(run.evaluate, prob))(x, b)
         return jax.vmap(optimiser.tell)(st, x, f)
 
     init = jax.jit(jax.vmap(lambda k: optimiser.init(k, gp, pop)))
@@ -158,19 +160,20 @@ def results(
     prob: run.Problem,
     geo: simulate.GeometryParams,
     best_x: np.ndarray,
-    reading_cfgs: list[dict],
+    reading_cfgs: list[config.Config],
     builts: list[model.Built],
 ) -> list[dict]:
     """A `best.json`-style result (variables, report with the speed split) per reading's best."""
-    base = prob.sim.default_params
-    timing, p = jax.vmap(prob.member, in_axes=(0, None))(jnp.asarray(best_x), base)
+    timing, p = run.member(prob, jnp.asarray(best_x), prob.default_params)
     p = dataclasses.replace(p, geometry=geo)
-    s = jax.jit(jax.vmap(prob.sim.summary_fn, in_axes=(0, 0, None)))(timing, p, prob.ref)
+    batch = jax.jit(jax.vmap(simulate.summary, in_axes=(None, 0, 0, None)), static_argnums=0)
+    s = batch(prob.setup, timing, p, prob.ref)
     out = []
     for r, (c, b) in enumerate(zip(reading_cfgs, builts)):
         sr = jax.tree_util.tree_map(lambda a: a[r], s)
-        rep, f = run.summary_report(c, sr, jnp.asarray(b.ball))
-        rows, qpos, qvel = native.trajectory(b, c, np.asarray(timing[r]), prob.sim.n_steps)
+        rep, f = run.summary_report(prob.objective, c.penalty, sr, jnp.asarray(b.ball))
+        genes = controls.unravel(prob.objective.controls, np.asarray(best_x[r]))
+        rows, qpos, qvel = native.trajectory(b, c, genes, prob.setup.n_steps)
         rep.update(contributions.report(b, rows, qpos, qvel, rep["impact_time_s"]))
         out.append({"variables": dict(zip(prob.names, map(float, best_x[r]))), "fitness": f, "report": rep})
     return out

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import jax.numpy as jnp
 import numpy as np
 
-from .model import ARM_JOINTS
+from .names import JOINTS
 from .simulate import COL, Summary
 
 
@@ -23,9 +24,9 @@ def swing_report(s: Summary, fitness: float | None = None, penalties: dict | Non
         "clubhead_velocity_mps": vel,
         "clubhead_speed_mps": float(np.linalg.norm(vel)) if hit else None,
         "clubhead_point_at_impact_m": [v("rc_x"), v("rc_y"), v("rc_z")],
-        "q_at_impact_deg": {j: v(f"q_{j}") for j in ARM_JOINTS},
-        "peak_torque_nm": {j: float(x) for j, x in zip(ARM_JOINTS, np.asarray(s.torque_peak))},
-        "q_min_deg": {j: float(x) for j, x in zip(ARM_JOINTS, np.asarray(s.q_min))},
+        "q_at_impact_deg": {j: v(f"q_{j}") for j in JOINTS},
+        "peak_torque_nm": {j: float(x) for j, x in zip(JOINTS, np.asarray(s.torque_peak))},
+        "q_min_deg": {j: float(x) for j, x in zip(JOINTS, np.asarray(jnp.rad2deg(s.q_min)))},
         "shaft_deflection_cm": {
             "toe_max": 100 * float(s.toe_max),
             "toe_at_impact": 100 * v("toe") if hit else None,

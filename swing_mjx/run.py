@@ -1,10 +1,11 @@
 """Optimisation runs: the GA over the batched simulation, with history, checkpoints and results.
 
-`Problem` binds an objective (the paper's speed run, sec. 2.6, or its validation run, sec. 2.5) to
-the compiled simulator: variables, bounds and one jit-compiled `evaluate(x) -> (fitness, extras)`
-over a whole population. `optimise` runs the GA generation by generation (one compiled step),
-prints one line per generation, checkpoints atomically every N generations and can resume from a
-checkpoint to the same result as an uninterrupted run (each generation's key is
+A `Problem` binds the registered objective (objectives.py: the paper's speed run, sec. 2.6, or its
+validation run, sec. 2.5) to the simulation setup: its genes, bounds and golfer reference.
+`evaluate(prob, x, base)` scores a whole population (vectors `x`, one row per member); callers
+`jit` it with the problem static. `optimise` runs the GA generation by generation (one compiled
+step), prints one line per generation, checkpoints atomically every N generations and can resume
+from a checkpoint to the same result as an uninterrupted run (each generation's key is
 `fold_in(seed, generation)`).
 """
 
@@ -24,123 +25,117 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import kinematics, model, objectives, optimiser, report, simulate
+from . import config, controls, kinematics, model, objectives, optimiser, report, simulate
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Problem:
-    cfg: dict
-    sim: simulate.Simulator
+    """What a run optimises; hashed by identity, so it is a static argument of jitted functions."""
+
+    cfg: config.Config
+    setup: simulate.Setup
+    objective: objectives.Objective
     names: tuple[str, ...]
     lo: np.ndarray
     hi: np.ndarray
     ref: simulate.Ref
     golfer: kinematics.GolferFit | None
-    evaluate: Callable  # (x (P, n), shaft Params) -> (fitness (P,), penalty total (P,), gx (P,))
-    member: Callable  # (x (n,) or (P, n), base Params) -> (timing, Params)
+    default_params: simulate.Params
 
 
-def _names(objective: str) -> tuple[str, ...]:
-    base = tuple(f"onset_{j}" for j in model.ARM_JOINTS) + tuple(f"duration_{j}" for j in model.ARM_JOINTS)
-    return base + (("tm_scale", "omega_scale") if objective == "validate" else ())
-
-
-def make_problem(cfg: dict, sim: simulate.Simulator | None = None) -> Problem:
-    if sim is None:
-        sim = simulate.make(model.build(cfg), cfg)
-    opt = cfg["optimiser"]
-    objective = opt["objective"]
-    names = _names(objective)
-    lo = [opt["onset_bounds"][0]] * 4 + [opt["duration_bounds"][0]] * 4
-    hi = [opt["onset_bounds"][1]] * 4 + [opt["duration_bounds"][1]] * 4
-    if objective == "validate":
-        lo += [opt["tm_scale_bounds"][0], opt["omega_scale_bounds"][0]]
-        hi += [opt["tm_scale_bounds"][1], opt["omega_scale_bounds"][1]]
-    golfer = None
-    ref = simulate.Ref.none(cfg["golfer"]["poly_degree"])
-    if objective == "validate":
-        golfer = kinematics.from_config(cfg)
+def make_problem(cfg: config.Config, su: simulate.Setup | None = None) -> Problem:
+    obj = objectives.get(cfg.optimiser.objective)
+    su = su or simulate.setup(model.build(cfg), cfg)
+    golfer = kinematics.from_config(cfg.golfer) if obj.uses_golfer else None
+    ref = simulate.Ref.none(cfg.golfer.poly_degree)
+    if golfer is not None:
         ref = simulate.Ref(coef=jnp.asarray(golfer.coef), t_end=jnp.asarray(golfer.t_end))
-    pen = cfg["penalty"]
-
-    def member(x, base: simulate.Params):
-        """Timing and per-member Params; the shaft (and, for speed runs, the scales) from `base`."""
-        p = simulate.broadcast(base, x.shape[:-1])
-        if objective == "validate":
-            p = dataclasses.replace(p, tm_scale=x[..., 8], omega_scale=x[..., 9])
-        return x[..., :8], p
-
-    def fitness(s: simulate.Summary, ball: jax.Array):
-        f_speed, pens = objectives.speed_fitness(s, ball, pen)
-        gx = jnp.where(s.impact, s.at_impact[simulate.COL["v_x"]], 0.0)
-        if objective == "validate":
-            rmse = jnp.sqrt(jnp.sum(s.sse) / jnp.maximum(3 * s.n_ref, 1))
-            f = jnp.where(s.finite & jnp.isfinite(rmse), -rmse, objectives.WORST)
-            return f, sum(pens.values()), gx
-        return f_speed, sum(pens.values()), gx
-
-    def evaluate(x, base: simulate.Params):
-        timing, p = member(x, base)
-        s = jax.vmap(sim.summary_fn, in_axes=(0, 0, None))(timing, p, ref)
-        return jax.vmap(fitness)(s, jax.vmap(sim.ball_of)(p))
-
+    lo, hi = controls.bounds(obj.controls, cfg.optimiser)
     return Problem(
         cfg=cfg,
-        sim=sim,
-        names=names,
-        lo=np.asarray(lo),
-        hi=np.asarray(hi),
+        setup=su,
+        objective=obj,
+        names=controls.names(obj.controls),
+        lo=lo,
+        hi=hi,
         ref=ref,
         golfer=golfer,
-        evaluate=evaluate,
-        member=member,
+        default_params=simulate.default_params(su.built, cfg.timing),
     )
 
 
-def ga_params(cfg: dict, prob: Problem) -> optimiser.GAParams:
-    opt = cfg["optimiser"]
+def member(prob: Problem, x: jax.Array, base: simulate.Params) -> tuple[controls.Timing, simulate.Params]:
+    """The muscles' timing and per-member Params of vectors `x` (..., n); genes that name a Params
+    field (the validation scales) override `base`, the rest of `base` (shaft, geometry) is shared."""
+    timing, overrides = controls.split(controls.unravel(prob.objective.controls, x))
+    p = simulate.broadcast(base, x.shape[:-1])
+    return timing, dataclasses.replace(p, **overrides)
+
+
+def evaluate(prob: Problem, x: jax.Array, base: simulate.Params) -> tuple[jax.Array, jax.Array, jax.Array]:
+    """Fitness, total penalty (m/s) and Gx (m/s) of a population `x` (P, n)."""
+    timing, p = member(prob, x, base)
+    s = jax.vmap(simulate.summary, in_axes=(None, 0, 0, None))(prob.setup, timing, p, prob.ref)
+    ball = jax.vmap(simulate.ball_of, in_axes=(None, 0))(prob.setup, p)
+    pen = prob.cfg.penalty
+
+    def one(s, ball):
+        total = sum(objectives.penalties(s, ball, pen).values())
+        return objectives.score(prob.objective, s, ball, pen), total, objectives.gx(s)
+
+    return jax.vmap(one)(s, ball)
+
+
+summary_jit = jax.jit(simulate.summary, static_argnums=0)
+trajectory_jit = jax.jit(simulate.trajectory, static_argnums=0)
+
+
+def ga_params(prob: Problem) -> optimiser.GAParams:
+    opt = prob.cfg.optimiser
     return optimiser.GAParams(
         lo=jnp.asarray(prob.lo),
         hi=jnp.asarray(prob.hi),
-        crossover_rate=jnp.asarray(opt["crossover_rate"]),
-        mutation_rate=jnp.asarray(opt["mutation_rate"]),
-        mutation_decay=jnp.asarray(opt["mutation_decay"]),
-        generations=jnp.asarray(float(opt["generations"])),
-        elite=int(opt["elite"]),
-        tournament=int(opt["tournament"]),
+        crossover_rate=jnp.asarray(opt.crossover_rate),
+        mutation_rate=jnp.asarray(opt.mutation_rate),
+        mutation_decay=jnp.asarray(opt.mutation_decay),
+        generations=jnp.asarray(float(opt.generations)),
+        elite=int(opt.elite),
+        tournament=int(opt.tournament),
     )
 
 
-def population_sharding(pop: int):
-    """Shard the population over the host's devices (one per core) when it divides evenly."""
-    devs = jax.devices()
+def population_sharding(pop: int, devices: int = 0):
+    """Shard the population over the host's devices (one per core; the first `devices` if > 0)
+    when it divides evenly."""
+    devs = jax.devices()[: devices or None]
     if len(devs) < 2 or pop % len(devs):
         return None
     mesh = jax.sharding.Mesh(np.array(devs), ("pop",))
     return jax.sharding.NamedSharding(mesh, jax.sharding.PartitionSpec("pop"))
 
 
-def make_steps(cfg: dict, prob: Problem) -> tuple[Callable, Callable]:
+def make_steps(prob: Problem) -> tuple[Callable, Callable]:
     """The GA's first evaluation and its generation step, each one jit-compiled function."""
-    pop = int(cfg["optimiser"]["population"])
-    gp = ga_params(cfg, prob)
-    shard = population_sharding(pop)
+    opt = prob.cfg.optimiser
+    pop = int(opt.population)
+    gp = ga_params(prob)
+    shard = population_sharding(pop, opt.devices)
 
-    def evaluate(x, base):
+    def scored(x, base):
         if shard is not None:
             x = jax.lax.with_sharding_constraint(x, shard)
-        return prob.evaluate(x, base)
+        return evaluate(prob, x, base)
 
     @jax.jit
     def first(key, base):
         st = optimiser.init(key, gp, pop)
-        f, pen, gx = evaluate(st.pop, base)
+        f, pen, gx = scored(st.pop, base)
         return optimiser.tell(st, st.pop, f), f, pen, gx
 
     @jax.jit
     def step(key, st, base):
         x = optimiser.ask(key, st, gp)
-        f, pen, gx = evaluate(x, base)
+        f, pen, gx = scored(x, base)
         return optimiser.tell(st, x, f), f, pen, gx
 
     return first, step
@@ -160,11 +155,7 @@ def _save_checkpoint(path: Path, state: optimiser.GAState, hist: list[list[float
         with open(tmp, "wb") as f:
             np.savez(
                 f,
-                pop=np.asarray(state.pop),
-                fit=np.asarray(state.fit),
-                best_x=np.asarray(state.best_x),
-                best_f=np.asarray(state.best_f),
-                gen=np.asarray(state.gen),
+                **{k: np.asarray(v) for k, v in dataclasses.asdict(state).items()},
                 hist=np.asarray(hist, float),
             )
 
@@ -173,21 +164,29 @@ def _save_checkpoint(path: Path, state: optimiser.GAState, hist: list[list[float
 
 def _load_checkpoint(path: Path) -> tuple[optimiser.GAState, list[list[float]]]:
     z = np.load(path)
-    st = optimiser.GAState(
-        pop=jnp.asarray(z["pop"]),
-        fit=jnp.asarray(z["fit"]),
-        best_x=jnp.asarray(z["best_x"]),
-        best_f=jnp.asarray(z["best_f"]),
-        gen=jnp.asarray(z["gen"]),
-    )
-    return st, [list(r) for r in z["hist"]]
+    fields = {f.name: jnp.asarray(z[f.name]) for f in dataclasses.fields(optimiser.GAState)}
+    return optimiser.GAState(**fields), [list(r) for r in z["hist"]]
+
+
+def _history_row(g: int, state: optimiser.GAState, f, pen, gx, elapsed: float) -> list[float]:
+    f = np.asarray(f)
+    ok = f > objectives.WORST / 2
+    i = int(np.argmax(f))
+    return [
+        g,
+        float(state.best_f),
+        float(f[ok].mean()) if ok.any() else np.nan,
+        float(f[ok].min()) if ok.any() else np.nan,
+        float(np.asarray(pen)[i]),
+        float(np.asarray(gx)[i]),
+        elapsed,
+    ]
 
 
 def optimise(
-    cfg: dict,
+    prob: Problem,
     out: Path | None = None,
     resume: bool = False,
-    prob: Problem | None = None,
     log: Callable[[str], None] | None = None,
     stop_after: int | None = None,
     base: simulate.Params | None = None,
@@ -199,13 +198,11 @@ def optimise(
     `step_fns` reuses the compiled functions of an earlier call (`make_steps`).
     """
     log = log or (lambda s: print(s, file=sys.stderr, flush=True))
-    prob = prob or make_problem(cfg)
-    opt = cfg["optimiser"]
-    gens = int(opt["generations"])
-    base = prob.sim.default_params if base is None else base
-    first, step = step_fns or make_steps(cfg, prob)
-    base_key = jax.random.PRNGKey(int(opt["seed"]))
-
+    opt = prob.cfg.optimiser
+    gens = int(opt.generations)
+    base = prob.default_params if base is None else base
+    first, step = step_fns or make_steps(prob)
+    base_key = jax.random.PRNGKey(int(opt.seed))
     ckpt = out / "checkpoint.npz" if out is not None else None
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
@@ -219,32 +216,15 @@ def optimise(
     g0 = int(state.gen) if state is not None else 0
     for g in range(g0, gens + 1):
         key = jax.random.fold_in(base_key, g)
-        if g == 0:
-            state, f, pen, gx = first(key, base)
-        else:
-            state, f, pen, gx = step(key, state, base)
-        f = np.asarray(f)
-        ok = f > objectives.WORST / 2
-        i = int(np.argmax(f))
-        best = float(state.best_f)
-        row = [
-            g,
-            best,
-            float(f[ok].mean()) if ok.any() else np.nan,
-            float(f[ok].min()) if ok.any() else np.nan,
-            float(np.asarray(pen)[i]),
-            float(np.asarray(gx)[i]),
-            time.time() - t0,
-        ]
+        state, f, pen, gx = first(key, base) if g == 0 else step(key, state, base)
+        row = _history_row(g, state, f, pen, gx, time.time() - t0)
         hist.append(row)
-        done = g - g0 + 1
-        left = (time.time() - t_start) / done * (gens - g)
-        unit = "m/s" if opt["objective"] == "speed" else "(-RMSE deg)"
+        left = (time.time() - t_start) / (g - g0 + 1) * (gens - g)
         log(
-            f"gen {g:4d}/{gens}  best {best:8.3f} {unit}  gen-best Gx {row[5]:6.2f}  mean {row[2]:9.3f}  "
-            f"elapsed {row[-1]:6.1f}s  ~{left:5.0f}s left"
+            f"gen {g:4d}/{gens}  best {row[1]:8.3f} ({prob.objective.unit})  gen-best Gx {row[5]:6.2f}  "
+            f"mean {row[2]:9.3f}  elapsed {row[-1]:6.1f}s  ~{left:5.0f}s left"
         )
-        if ckpt is not None and (g % int(opt["checkpoint_every"]) == 0 or g == gens):
+        if ckpt is not None and (g % int(opt.checkpoint_every) == 0 or g == gens):
             _save_checkpoint(ckpt, state, hist)
         if stop_after is not None and g >= stop_after:
             break
@@ -268,24 +248,27 @@ def write_history(path: Path, hist: np.ndarray) -> None:
     _write_atomic(path, w)
 
 
+def summary_report(
+    obj: objectives.Objective, pen: config.Penalty, s: simulate.Summary, ball: jax.Array
+) -> tuple[dict, float]:
+    """The report dict and the objective's fitness of one streamed summary."""
+    f = float(objectives.score(obj, s, ball, pen))
+    pens = {k: float(v) for k, v in objectives.penalties(s, ball, pen).items()}
+    r = report.swing_report(s, f, pens)
+    r["objective"] = obj.name
+    if obj.extra is not None:
+        r.update(obj.extra(s))
+    return r, f
+
+
 def evaluate_member(
     prob: Problem, x: np.ndarray, base: simulate.Params | None = None
 ) -> tuple[simulate.Summary, dict, float]:
     """Full report of one member (its summary, report dict and fitness)."""
-    timing, p = prob.member(jnp.asarray(x), prob.sim.default_params if base is None else base)
-    s = prob.sim.summary(timing, p, prob.ref)
-    r, f = summary_report(prob.cfg, s, prob.sim.ball_of(p))
+    timing, p = member(prob, jnp.asarray(x), prob.default_params if base is None else base)
+    s = summary_jit(prob.setup, timing, p, prob.ref)
+    r, f = summary_report(prob.objective, prob.cfg.penalty, s, simulate.ball_of(prob.setup, p))
     return s, r, f
-
-
-def summary_report(cfg: dict, s: simulate.Summary, ball) -> tuple[dict, float]:
-    """The report dict and speed fitness of one streamed summary (plus RMSE for validation)."""
-    f, pens = objectives.speed_fitness(s, ball, cfg["penalty"])
-    r = report.swing_report(s, float(f), {k: float(v) for k, v in pens.items()})
-    if cfg["optimiser"]["objective"] == "validate":
-        rmse = np.sqrt(np.asarray(s.sse) / max(int(s.n_ref), 1))
-        r["rmse_deg"] = {"torso": float(rmse[0]), "arm": float(rmse[1]), "club": float(rmse[2])}
-    return r, float(f)
 
 
 def save_json(path: Path, obj: dict) -> None:

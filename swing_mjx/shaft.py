@@ -14,17 +14,16 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from . import config
+from . import club, config
 
 FLEXES = ("L", "A", "R", "S", "X")
 
 
-def target_cpm(cfg: dict) -> float:
+def target_cpm(sh: config.Shaft) -> float:
     """The requested frequency: a named flex's (`shaft.flex_cpm`) or `shaft.cpm` for "custom"."""
-    flex = cfg["shaft"]["flex"]
-    if flex in FLEXES:
-        return float(cfg["shaft"]["flex_cpm"][FLEXES.index(flex)])
-    return float(cfg["shaft"]["cpm"])
+    if sh.flex in FLEXES:
+        return float(sh.flex_cpm[FLEXES.index(sh.flex)])
+    return float(sh.cpm)
 
 
 def profile(butt_tip_ratio: float) -> np.ndarray:
@@ -33,14 +32,10 @@ def profile(butt_tip_ratio: float) -> np.ndarray:
     return np.repeat(p, 2)
 
 
-def clamped_mjcf(cfg: dict) -> str:
-    from .model import _inertial, shaft_bodies
-
-    seg = config.segments(cfg)
-
-    return f"""<mujoco><option gravity="0 0 0" timestep="{cfg["sim"]["dt"]:.9g}">
-  <flag contact="disable"/></option>
-  <worldbody><body name="club_proximal">{_inertial(seg["club_proximal"])}{shaft_bodies(seg)}</body>
+def clamped_mjcf(segments: config.Segments) -> str:
+    grip = club.inertial(segments.club_proximal)
+    return f"""<mujoco><option gravity="0 0 0"><flag contact="disable"/></option>
+  <worldbody><body name="club_proximal">{grip}{club.shaft_bodies(segments)}</body>
   </worldbody></mujoco>"""
 
 
@@ -54,13 +49,13 @@ def modes(m: mujoco.MjModel, k: np.ndarray) -> np.ndarray:
     return np.sqrt(np.sort(np.real(w2)))
 
 
-def calibrate(cfg: dict) -> tuple[np.ndarray, np.ndarray, float]:
+def calibrate(sh: config.Shaft, segments: config.Segments) -> tuple[np.ndarray, np.ndarray, float]:
     """Joint stiffness (N m/rad), damping (N m s/rad) and the achieved first-mode cpm."""
-    m = mujoco.MjModel.from_xml_string(clamped_mjcf(cfg))
-    p = profile(cfg["shaft"]["butt_tip_ratio"])
+    m = mujoco.MjModel.from_xml_string(clamped_mjcf(segments))
+    p = profile(sh.butt_tip_ratio)
     w1_unit = modes(m, p)[0]
-    w_target = target_cpm(cfg) / 60.0 * 2 * np.pi
+    w_target = target_cpm(sh) / 60.0 * 2 * np.pi
     k = p * (w_target / w1_unit) ** 2
     w1 = modes(m, k)[0]
-    c = 2 * cfg["shaft"]["damping_ratio"] / w1 * k
+    c = 2 * sh.damping_ratio / w1 * k
     return k, c, float(w1 / (2 * np.pi) * 60.0)

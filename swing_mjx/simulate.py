@@ -1,14 +1,15 @@
 """Batched forward simulation of the downswing with MJX (MacKenzie & Sprigings 2009, sec. 2).
 
-`make(built, cfg)` builds the MJX model once and returns a `Simulator` whose functions are pure
-and jit-compiled:
+`setup(built, cfg)` builds the MJX model once and resolves every name to an id. The simulation is
+module-level pure functions of that `Setup`, which callers `jit` and `vmap` themselves (the setup
+is a static argument: hashed by identity, closed over as constants):
 
-* `summary(timing, params)` runs one swing through a `lax.scan` and streams only what the fitness
-  and the reports need: the values at impact (interpolated between the two steps that bracket the
-  first crossing of the ball's plane `x = x_ball` by the clubhead point, moving toward the target,
-  in front of the golfer and below the hub), extremes up to impact, and flags. `vmap` it over a
-  population of timing vectors: `batch_summary`.
-* `trajectory(timing, params)` keeps every step of one swing (for plots and tests).
+* `summary(su, timing, params, ref)` runs one swing through a `lax.scan` and streams only what the
+  fitness and the reports need into a `Summary` (the scan's carry): the sample at impact
+  (interpolated between the two steps that bracket the first crossing of the ball's plane
+  `x = x_ball` by the clubhead point, moving toward the target, in front of the golfer and below
+  the hub), raw extremes up to impact, and flags. Penalties are not applied here (objectives.py).
+* `trajectory(su, timing, params)` keeps every step of one swing (for plots and tests).
 
 Each step: the muscle torques from the time and the joint speeds (muscles.py), then `mjx.step`;
 the sample of step k is the state at `t_k = k dt` (MuJoCo's kinematics at the start of the step).
@@ -17,7 +18,6 @@ the sample of step k is the state at `t_k = k dt` (MuJoCo's kinematics at the st
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import jax
@@ -25,20 +25,23 @@ import jax.numpy as jnp
 import numpy as np
 from mujoco import mjx
 
-from . import model, muscles, outcomes
+from . import config, model, muscles, outcomes
+from .controls import Timing
+from .names import JOINTS, PAPER_OFFSET, SHAFT_JOINTS
 
 # columns of a trajectory sample: time, paper angles (deg), joint speeds, torques, outcome fields,
 # radial wrist force (N, pull toward the hands positive)
 COLUMNS = (
     ("t",)
-    + tuple(f"q_{j}" for j in model.ARM_JOINTS)
-    + tuple(f"qd_{j}" for j in model.ARM_JOINTS)
-    + tuple(f"tau_{j}" for j in model.ARM_JOINTS)
+    + tuple(f"q_{j}" for j in JOINTS)
+    + tuple(f"qd_{j}" for j in JOINTS)
+    + tuple(f"tau_{j}" for j in JOINTS)
     + outcomes.FIELDS
     + ("radial",)
 )
 COL = {k: i for i, k in enumerate(COLUMNS)}
 NS = len(COLUMNS)
+BIG = 1e9
 
 
 @jax.tree_util.register_dataclass
@@ -96,7 +99,8 @@ class Ref:
 @jax.tree_util.register_dataclass
 @dataclass(frozen=True)
 class Summary:
-    """What one swing streams out (angles deg, lengths m, speeds m/s, torques N m, time s)."""
+    """What one swing streams out (angles deg, lengths m, speeds m/s, torques N m, time s); the
+    extremes run up to impact, as the paper plots them."""
 
     impact: jax.Array  # bool
     at_impact: jax.Array  # (NS,) sample interpolated at impact (zeros if none)
@@ -104,34 +108,87 @@ class Summary:
     lead_min: jax.Array  # most lag (negative)
     plane_max: jax.Array
     torque_peak: jax.Array  # (4,)
-    q_min: jax.Array  # (4,) smallest paper angles up to impact (deg)
-    range_excess_deg: jax.Array  # worst excursion beyond the human range
-    chest_violation: jax.Array  # m by which the wrist came closer to the chest than allowed
-    rc_x_max: jax.Array
-    rc_z_min: jax.Array  # lowest clubhead point before impact
+    q_min: jax.Array  # (4,) smallest paper angles (rad)
+    q_max: jax.Array  # (4,) largest paper angles (rad)
+    chest_gap_min: jax.Array  # m: the wrist's smallest distance in front of the chest
+    rc_x_max: jax.Array  # over the whole horizon
+    rc_z_min: jax.Array  # lowest clubhead point before impact (after the first step)
     finite: jax.Array  # bool: no NaN or inf anywhere
     sse: jax.Array  # (3,) summed squared 2D-angle error against a Ref (deg^2)
     n_ref: jax.Array  # samples that entered sse
 
+    @staticmethod
+    def start() -> Summary:
+        big = jnp.asarray(BIG)
+        return Summary(
+            impact=jnp.asarray(False),
+            at_impact=jnp.zeros(NS),
+            toe_max=-big,
+            lead_min=big,
+            plane_max=-big,
+            torque_peak=jnp.zeros(4),
+            q_min=jnp.full(4, BIG),
+            q_max=jnp.full(4, -BIG),
+            chest_gap_min=big,
+            rc_x_max=-big,
+            rc_z_min=big,
+            finite=jnp.asarray(True),
+            sse=jnp.zeros(3),
+            n_ref=jnp.asarray(0),
+        )
 
+
+@jax.tree_util.register_dataclass
 @dataclass(frozen=True)
-class Simulator:
+class Carry:
+    """The scan's state: MJX data, the club's momentum (for the radial force), the previous sample
+    (for the impact interpolation) and the summary so far."""
+
+    data: mjx.Data
+    momentum: jax.Array
+    prev: jax.Array
+    acc: Summary
+
+
+@dataclass(frozen=True, eq=False)
+class Setup:
+    """The built model in MJX with its ids and constants resolved once; hashed by identity, so it
+    is a static argument of the jitted simulation."""
+
     built: model.Built
     mx: mjx.Model
+    consts: outcomes.Consts
+    geometry: GeometryParams  # the built model's own
+    muscles: muscles.MuscleParams
+    wrist_stop: tuple[float, float, float]  # q_min (rad), stiffness, damping
     n_steps: int
     dt: float
-    summary: Callable  # (timing (8,), Params, Ref) -> Summary
-    batch_summary: Callable  # (timing (P, 8), Params with leading P, Ref) -> Summary with leading P
-    summary_fn: Callable  # the same, not jit-compiled, to compose into larger jitted functions
-    trajectory: Callable
-    default_params: Params
-    ball_of: Callable  # Params -> the ball's position (m) they imply
+    shaft_dof: np.ndarray | None
+    shaft_jnt: np.ndarray | None
 
 
-def default_params(built: model.Built, cfg: dict) -> Params:
+def setup(built: model.Built, cfg: config.Config) -> Setup:
+    m = built.mj
+    shaft_jnt = None if built.rigid else np.array([m.joint(j).id for j in SHAFT_JOINTS])
+    pas = cfg.passive
+    return Setup(
+        built=built,
+        mx=mjx.put_model(m),
+        consts=outcomes.consts_from(built),
+        geometry=GeometryParams.from_built(built),
+        muscles=muscles.MuscleParams.from_config(cfg.muscles),
+        wrist_stop=(float(np.deg2rad(pas.wrist_min_deg)), pas.wrist_stop_stiffness, pas.wrist_stop_damping),
+        n_steps=cfg.sim.n_steps,
+        dt=float(m.opt.timestep),
+        shaft_dof=None if shaft_jnt is None else m.jnt_dofadr[shaft_jnt],
+        shaft_jnt=shaft_jnt,
+    )
+
+
+def default_params(built: model.Built, timing: config.Timing) -> Params:
     return Params(
-        tm_scale=jnp.asarray(cfg["timing"]["tm_scale"], float),
-        omega_scale=jnp.asarray(cfg["timing"]["omega_scale"], float),
+        tm_scale=jnp.asarray(timing.tm_scale, float),
+        omega_scale=jnp.asarray(timing.omega_scale, float),
         stiffness=jnp.asarray(built.k, float),
         damping=jnp.asarray(built.c, float),
     )
@@ -143,184 +200,147 @@ def broadcast(p: Params, lead: int | tuple[int, ...]) -> Params:
     return jax.tree_util.tree_map(lambda x: jnp.broadcast_to(x, lead + jnp.shape(x)), p)
 
 
-def timing_vector(cfg: dict) -> np.ndarray:
-    """The config's (onset x4, duration x4) as one vector of 8 (s)."""
-    return np.concatenate([cfg["timing"]["onset"], cfg["timing"]["duration"]]).astype(float)
+def geometry_of(su: Setup, p: Params) -> GeometryParams:
+    return su.geometry if p.geometry is None else p.geometry
 
 
-def make(built: model.Built, cfg: dict) -> Simulator:
-    m = built.mj
-    mx = mjx.put_model(m)
-    c = outcomes.consts_from(built)
-    own_geometry = GeometryParams.from_built(built)
-    mp = muscles.MuscleParams.from_config(cfg)
-    dt = float(m.opt.timestep)
-    n_steps = int(round(cfg["sim"]["horizon"] / dt))
-    pen = cfg["penalty"]
-    q_lo = jnp.deg2rad(jnp.asarray(pen["q_min_deg"]))
-    q_hi = jnp.deg2rad(jnp.asarray(pen["q_max_deg"]))
-    clearance = float(pen["arm_torso_clearance"])
-    shaft_jnt = np.array([m.joint(j).id for j in model.SHAFT_JOINTS]) if not built.rigid else None
-    shaft_dof = m.jnt_dofadr[shaft_jnt] if shaft_jnt is not None else None
-    qpos0 = jnp.asarray(built.qpos_init)
-    qvel0 = jnp.asarray(built.qvel_init)
-    offset = jnp.asarray([0.0, 0.0, 0.0, model.WRIST_OFFSET])
-    pas = cfg["passive"]
-    stop_args = (
-        float(np.deg2rad(pas["wrist_min_deg"])),
-        pas["wrist_stop_stiffness"],
-        pas["wrist_stop_damping"],
+def ball_of(su: Setup, p: Params) -> jax.Array:
+    """The ball's position (m) that `p` implies."""
+    return geometry_of(su, p).ball
+
+
+def model_for(su: Setup, p: Params) -> mjx.Model:
+    """The MJX model with `p`'s traced geometry and shaft."""
+    g, mx = p.geometry, su.mx
+    if g is not None:
+        mx = mx.replace(body_pos=g.body_pos, body_quat=g.body_quat, jnt_axis=g.jnt_axis)
+    if su.shaft_jnt is None:
+        return mx
+    return mx.replace(
+        jnt_stiffness=su.mx.jnt_stiffness.at[su.shaft_jnt].set(p.stiffness),
+        dof_damping=su.mx.dof_damping.at[su.shaft_dof].set(p.damping),
     )
 
-    def geometry_of(p: Params) -> GeometryParams:
-        return own_geometry if p.geometry is None else p.geometry
 
-    def with_params(p: Params) -> mjx.Model:
-        g = p.geometry
-        mxg = mx if g is None else mx.replace(body_pos=g.body_pos, body_quat=g.body_quat, jnt_axis=g.jnt_axis)
-        if built.rigid:
-            return mxg
-        return mxg.replace(
-            jnt_stiffness=mx.jnt_stiffness.at[shaft_jnt].set(p.stiffness),
-            dof_damping=mx.dof_damping.at[shaft_dof].set(p.damping),
-        )
+def _momentum(su: Setup, d: mjx.Data) -> jax.Array:
+    return outcomes.club_momentum(d.cvel, d.xipos, d.subtree_com, su.consts)
 
-    def club_momentum(d: mjx.Data) -> jax.Array:
-        return outcomes.club_momentum(d.cvel, d.xipos, d.subtree_com, c)
 
-    def one_step(mxp, timing, p: Params, carry):
-        cs = dataclasses.replace(c, face_normal=geometry_of(p).face_normal)
-        d, mom_prev = carry
-        t, q, qd = d.time, d.qpos[:4] + offset, d.qvel[:4]
-        tau = muscles.torque(t, qd, timing[:4], timing[4:], mp, p.tm_scale, p.omega_scale)
-        stop = muscles.wrist_stop(q[3], qd[3], *stop_args)
-        d = mjx.step(mxp, d.replace(ctrl=tau.at[3].add(stop)))
-        s = outcomes.sample(d.xpos, d.xmat, d.cvel, d.subtree_com, cs)
-        mom = club_momentum(d)
-        radial = outcomes.radial_force(mom, mom_prev, dt, d.xmat, c)
-        row = jnp.concatenate([jnp.stack([t]), jnp.rad2deg(q), qd, tau, s, jnp.stack([radial])])
-        return (d, mom), row, q
+def init(su: Setup, mxp: mjx.Model) -> tuple[mjx.Data, jax.Array]:
+    """The top of the backswing (config `initial`) with its kinematics, and the club's momentum."""
+    b = su.built
+    d = mjx.make_data(mxp).replace(qpos=jnp.asarray(b.qpos_init), qvel=jnp.asarray(b.qvel_init))
+    d = mjx.com_vel(mxp, mjx.com_pos(mxp, mjx.kinematics(mxp, d)))
+    return d, _momentum(su, d)
 
-    def init(mxp) -> tuple[mjx.Data, jax.Array]:
-        d = mjx.make_data(mxp).replace(qpos=qpos0, qvel=qvel0)
-        d = mjx.kinematics(mxp, d)
-        d = mjx.com_pos(mxp, d)
-        d = mjx.com_vel(mxp, d)
-        return d, club_momentum(d)
 
-    def summary(timing: jax.Array, p: Params, ref: Ref) -> Summary:
-        mxp = with_params(p)
-        ball, hub_z = geometry_of(p).ball, geometry_of(p).hub_z
-        I = COL  # noqa: E741 (short: used on every line below)
+def step(
+    su: Setup, mxp: mjx.Model, timing: Timing, p: Params, d: mjx.Data, mom_prev: jax.Array
+) -> tuple[mjx.Data, jax.Array, jax.Array, jax.Array]:
+    """One step from the state at t_k: the new data, the club's momentum, the sample of t_k and
+    the paper angles (rad) at t_k."""
+    c = dataclasses.replace(su.consts, face_normal=geometry_of(su, p).face_normal)
+    t, q, qd = d.time, d.qpos[:4] + PAPER_OFFSET, d.qvel[:4]
+    tau = muscles.torque(t, qd, timing.onset, timing.duration, su.muscles, p.tm_scale, p.omega_scale)
+    stop = muscles.wrist_stop(q[3], qd[3], *su.wrist_stop)
+    d = mjx.step(mxp, d.replace(ctrl=tau.at[3].add(stop)))
+    s = outcomes.sample(d.xpos, d.xmat, d.cvel, d.subtree_com, c)
+    mom = _momentum(su, d)
+    radial = outcomes.radial_force(mom, mom_prev, su.dt, d.xmat, c)
+    row = jnp.concatenate([jnp.stack([t]), jnp.rad2deg(q), qd, tau, s, jnp.stack([radial])])
+    return d, mom, row, q
 
-        def body(carry, _):
-            state, prev, acc = carry
-            state, row, q = one_step(mxp, timing, p, state)
-            x0, x1 = prev[I["rc_x"]], row[I["rc_x"]]
-            cross = (
-                (x0 < ball[0])
-                & (x1 >= ball[0])
-                & (row[I["v_x"]] > 0)
-                & (row[I["rc_y"]] < 0)
-                & (row[I["rc_z"]] < hub_z)
-                & (prev[I["t"]] >= 0)
-            )
-            hit = cross & ~acc["impact"]
-            alpha = jnp.clip((ball[0] - x0) / jnp.where(x1 > x0, x1 - x0, 1.0), 0.0, 1.0)
-            before = ~acc["impact"]  # extremes are tracked up to impact, as the paper plots them
-            first = prev[I["t"]] < 0
-            exc = jnp.max(jnp.maximum(q_lo - q, 0.0) + jnp.maximum(q - q_hi, 0.0))
-            upd = {
-                "impact": acc["impact"] | cross,
-                "at": jnp.where(hit, prev + alpha * (row - prev), acc["at"]),
-                "toe_max": jnp.where(before, jnp.maximum(acc["toe_max"], row[I["toe"]]), acc["toe_max"]),
-                "lead_min": jnp.where(before, jnp.minimum(acc["lead_min"], row[I["lead"]]), acc["lead_min"]),
-                "plane_max": jnp.where(
-                    before, jnp.maximum(acc["plane_max"], row[I["plane"]]), acc["plane_max"]
-                ),
-                "tpk": jnp.where(
-                    before, jnp.maximum(acc["tpk"], row[I["tau_torso"] : I["tau_wrist"] + 1]), acc["tpk"]
-                ),
-                "qmin": jnp.where(before, jnp.minimum(acc["qmin"], jnp.rad2deg(q)), acc["qmin"]),
-                "exc": jnp.where(before, jnp.maximum(acc["exc"], jnp.rad2deg(exc)), acc["exc"]),
-                "chest": jnp.where(
-                    before, jnp.maximum(acc["chest"], clearance - row[I["chest_gap"]]), acc["chest"]
-                ),
-                "xmax": jnp.maximum(acc["xmax"], row[I["rc_x"]]),
-                "zmin": jnp.where(before & ~first, jnp.minimum(acc["zmin"], row[I["rc_z"]]), acc["zmin"]),
-                "finite": acc["finite"] & jnp.all(jnp.isfinite(row)),
-            }
-            t = row[I["t"]]
-            use = t <= ref.t_end
-            err = row[I["ang_torso"] : I["ang_club"] + 1] - jax.vmap(jnp.polyval, (0, None))(ref.coef, t)
-            err = jnp.mod(err + 180.0, 360.0) - 180.0
-            upd["sse"] = acc["sse"] + jnp.where(use, err**2, 0.0)
-            upd["n"] = acc["n"] + use
-            return (state, row, upd), None
 
-        big = jnp.asarray(1e9)
-        acc0 = {
-            "impact": jnp.asarray(False),
-            "at": jnp.zeros(NS),
-            "toe_max": -big,
-            "lead_min": big,
-            "plane_max": -big,
-            "tpk": jnp.zeros(4),
-            "qmin": jnp.full(4, big),
-            "exc": jnp.asarray(0.0),
-            "chest": -big,
-            "xmax": -big,
-            "zmin": big,
-            "finite": jnp.asarray(True),
-            "sse": jnp.zeros(3),
-            "n": jnp.asarray(0),
-        }
-        prev0 = jnp.zeros(NS).at[I["t"]].set(-1.0)
-        (_, _, acc), _ = jax.lax.scan(body, (init(mxp), prev0, acc0), None, length=n_steps)
-        return Summary(
-            impact=acc["impact"],
-            at_impact=acc["at"],
-            toe_max=acc["toe_max"],
-            lead_min=acc["lead_min"],
-            plane_max=acc["plane_max"],
-            torque_peak=acc["tpk"],
-            q_min=acc["qmin"],
-            range_excess_deg=acc["exc"],
-            chest_violation=jnp.maximum(acc["chest"], 0.0),
-            rc_x_max=acc["xmax"],
-            rc_z_min=acc["zmin"],
-            finite=acc["finite"],
-            sse=acc["sse"],
-            n_ref=acc["n"],
-        )
-
-    def trajectory(timing: jax.Array, p: Params) -> tuple[jax.Array, jax.Array, jax.Array]:
-        """Every step of one swing: samples (n_steps, NS), qpos (n_steps, nq), qvel (n_steps, nv),
-        each row the state at t_k = k dt."""
-        mxp = with_params(p)
-
-        def body(state, _):
-            q_all, v_all = state[0].qpos, state[0].qvel
-            state, row, _ = one_step(mxp, timing, p, state)
-            return state, (row, q_all, v_all)
-
-        _, (rows, qs, vs) = jax.lax.scan(body, init(mxp), None, length=n_steps)
-        return rows, qs, vs
-
-    def ball_of(p: Params) -> jax.Array:
-        return geometry_of(p).ball
-
-    summary_j = jax.jit(summary)
-    batch = jax.jit(jax.vmap(summary, in_axes=(0, 0, None)))
-    return Simulator(
-        built=built,
-        mx=mx,
-        n_steps=n_steps,
-        dt=dt,
-        summary=summary_j,
-        batch_summary=batch,
-        summary_fn=summary,
-        trajectory=jax.jit(trajectory),
-        default_params=default_params(built, cfg),
-        ball_of=ball_of,
+def crossing(prev: jax.Array, row: jax.Array, g: GeometryParams) -> tuple[jax.Array, jax.Array]:
+    """Whether the clubhead crossed the ball's plane toward the target between two samples, and
+    the fraction of the step at which it did (samples on the last axis: also whole trajectories)."""
+    x0, x1, ball = prev[..., COL["rc_x"]], row[..., COL["rc_x"]], g.ball
+    cross = (
+        (x0 < ball[0])
+        & (x1 >= ball[0])
+        & (row[..., COL["v_x"]] > 0)
+        & (row[..., COL["rc_y"]] < 0)
+        & (row[..., COL["rc_z"]] < g.hub_z)
+        & (prev[..., COL["t"]] >= 0)
     )
+    alpha = jnp.clip((ball[0] - x0) / jnp.where(x1 > x0, x1 - x0, 1.0), 0.0, 1.0)
+    return cross, alpha
+
+
+def impact_from_rows(rows: np.ndarray, g: GeometryParams) -> np.ndarray | None:
+    """The sample at impact of a whole trajectory (n, NS), by the same rule as `summary` (None
+    without one): for the C engine's trajectories and for plots."""
+    rows = np.asarray(rows)
+    cross, alpha = (np.asarray(a) for a in crossing(rows[:-1], rows[1:], g))
+    if not cross.any():
+        return None
+    k = int(np.argmax(cross))
+    return rows[k] + alpha[k] * (rows[k + 1] - rows[k])
+
+
+def _ref_error(row: jax.Array, ref: Ref) -> tuple[jax.Array, jax.Array]:
+    t = row[COL["t"]]
+    use = t <= ref.t_end
+    err = row[COL["ang_torso"] : COL["ang_club"] + 1] - jax.vmap(jnp.polyval, (0, None))(ref.coef, t)
+    err = jnp.mod(err + 180.0, 360.0) - 180.0
+    return jnp.where(use, err**2, 0.0), use
+
+
+def accumulate(
+    acc: Summary, prev: jax.Array, row: jax.Array, q: jax.Array, g: GeometryParams, ref: Ref
+) -> Summary:
+    """The summary after one more sample `row` with paper angles `q` (rad); `prev` the sample before."""
+    cross, alpha = crossing(prev, row, g)
+    before = ~acc.impact
+    first = prev[COL["t"]] < 0
+    tau = row[COL["tau_torso"] : COL["tau_wrist"] + 1]
+
+    def upto(new, old):
+        return jnp.where(before, new, old)
+
+    sq, use = _ref_error(row, ref)
+    return Summary(
+        impact=acc.impact | cross,
+        at_impact=jnp.where(cross & before, prev + alpha * (row - prev), acc.at_impact),
+        toe_max=upto(jnp.maximum(acc.toe_max, row[COL["toe"]]), acc.toe_max),
+        lead_min=upto(jnp.minimum(acc.lead_min, row[COL["lead"]]), acc.lead_min),
+        plane_max=upto(jnp.maximum(acc.plane_max, row[COL["plane"]]), acc.plane_max),
+        torque_peak=upto(jnp.maximum(acc.torque_peak, tau), acc.torque_peak),
+        q_min=upto(jnp.minimum(acc.q_min, q), acc.q_min),
+        q_max=upto(jnp.maximum(acc.q_max, q), acc.q_max),
+        chest_gap_min=upto(jnp.minimum(acc.chest_gap_min, row[COL["chest_gap"]]), acc.chest_gap_min),
+        rc_x_max=jnp.maximum(acc.rc_x_max, row[COL["rc_x"]]),
+        rc_z_min=jnp.where(before & ~first, jnp.minimum(acc.rc_z_min, row[COL["rc_z"]]), acc.rc_z_min),
+        finite=acc.finite & jnp.all(jnp.isfinite(row)),
+        sse=acc.sse + sq,
+        n_ref=acc.n_ref + use,
+    )
+
+
+def summary(su: Setup, timing: Timing, p: Params, ref: Ref) -> Summary:
+    """One swing, streamed: `vmap` it over a population (timing and params with a leading axis)."""
+    mxp = model_for(su, p)
+    g = geometry_of(su, p)
+
+    def body(c: Carry, _) -> tuple[Carry, None]:
+        d, mom, row, q = step(su, mxp, timing, p, c.data, c.momentum)
+        return Carry(d, mom, row, accumulate(c.acc, c.prev, row, q, g, ref)), None
+
+    d0, mom0 = init(su, mxp)
+    prev0 = jnp.zeros(NS).at[COL["t"]].set(-1.0)
+    out, _ = jax.lax.scan(body, Carry(d0, mom0, prev0, Summary.start()), None, length=su.n_steps)
+    return out.acc
+
+
+def trajectory(su: Setup, timing: Timing, p: Params) -> tuple[jax.Array, jax.Array, jax.Array]:
+    """Every step of one swing: samples (n_steps, NS), qpos (n_steps, nq), qvel (n_steps, nv),
+    each row the state at t_k = k dt."""
+    mxp = model_for(su, p)
+
+    def body(state, _):
+        d, mom = state
+        d2, mom2, row, _ = step(su, mxp, timing, p, d, mom)
+        return (d2, mom2), (row, d.qpos, d.qvel)
+
+    _, (rows, qs, vs) = jax.lax.scan(body, init(su, mxp), None, length=su.n_steps)
+    return rows, qs, vs

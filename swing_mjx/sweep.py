@@ -17,16 +17,16 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import config, plots, report, run, shaft, simulate
+from . import config, controls, plots, report, run, shaft, simulate
 
 
-def flex_params(cfg: dict, flex: str, base: simulate.Params) -> tuple[simulate.Params, float, float]:
+def flex_params(cfg: config.Config, flex: str, base: simulate.Params) -> tuple[simulate.Params, float, float]:
     """Params for one flex, its requested cpm and the model's calibrated first-mode cpm."""
-    c = config.merge(cfg, {"shaft": {"flex": flex}})
-    k, d, f = shaft.calibrate(c)
+    sh = dataclasses.replace(cfg.shaft, flex=flex)
+    k, d, f = shaft.calibrate(sh, cfg.segments)
     return (
         dataclasses.replace(base, stiffness=jnp.asarray(k), damping=jnp.asarray(d)),
-        shaft.target_cpm(c),
+        shaft.target_cpm(sh),
         f,
     )
 
@@ -76,58 +76,74 @@ def _row(flex, cpm, fcpm, k, kind, fit, rep) -> list:
     ]
 
 
-def run_sweep(cfg: dict, out: Path | None, quick: bool, log: Callable[[str], None] = print) -> int:
-    sw = cfg["sweep"]
-    gens, pop = (5, 64) if quick else (sw["generations"], sw["population"])
+def _optimise_flexes(prob: run.Problem, params: dict, log: Callable[[str], None]) -> tuple[list, dict]:
+    """Re-optimise the speed objective with each flexible shaft: one compiled GA step for all."""
+    steps = run.make_steps(prob)
+    opt = prob.cfg.optimiser
+    rows, best = [], {}
+    for f, (p, cpm, fcpm) in params.items():
+        log(
+            f"flex {f} ({cpm:.0f} cpm, model {fcpm:.1f} cpm): optimising {opt.generations} generations x {opt.population}"
+        )
+        res = run.optimise(prob, None, log=lambda s: None, base=p, step_fns=steps)
+        best[f] = res["best_x"]
+        _, rep, fit = run.evaluate_member(prob, res["best_x"], p)
+        rows.append(_row(f, cpm, fcpm, np.asarray(p.stiffness), "optimised", fit, rep))
+        lines = report.format_report(rep).splitlines()
+        log("  " + lines[min(1, len(lines) - 1)])
+    return rows, best
+
+
+def _fixed_swing(prob: run.Problem, params: dict, x_fixed: np.ndarray) -> tuple[list, dict]:
+    """One swing with every flexible shaft: a single vmap over the stacked shaft parameters."""
+    flexes = list(params)
+    stacked = jax.tree_util.tree_map(lambda *a: jnp.stack(a), *[params[f][0] for f in flexes])
+    timing, _ = run.member(prob, jnp.asarray(x_fixed), prob.default_params)  # the speed genes: timing only
+    batch = jax.jit(jax.vmap(simulate.summary, in_axes=(None, None, 0, None)), static_argnums=0)
+    summ = batch(prob.setup, timing, stacked, prob.ref)
+    rows, curves = [], {}
+    for i, f in enumerate(flexes):
+        rep = report.swing_report(jax.tree_util.tree_map(lambda a, i=i: a[i], summ))
+        _, cpm, fcpm = params[f]
+        rows.append(_row(f, cpm, fcpm, np.asarray(params[f][0].stiffness), "fixed", np.nan, rep))
+        t_i, p_i = run.member(prob, jnp.asarray(x_fixed), params[f][0])
+        tr, _, _ = run.trajectory_jit(prob.setup, t_i, p_i)
+        curves[f] = (np.asarray(tr), rep["impact_time_s"])
+    return rows, curves
+
+
+def _write(out: Path, table: list, curves: dict) -> None:
+    with open(out / "sweep.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(COLS)
+        for r in table:
+            w.writerow([f"{x:.5g}" if isinstance(x, float) else x for x in r])
+    plots.sweep_figures(table, COLS, curves, out)
+    print(f"results in {out}/: sweep.csv, sweep_deflections.png, sweep_vs_cpm.png")
+
+
+def run_sweep(cfg: config.Config, out: Path | None, quick: bool, log: Callable[[str], None] = print) -> int:
+    sw = cfg.sweep
+    gens, pop = (5, 64) if quick else (sw.generations, sw.population)
     cfg = config.merge(cfg, {"optimiser": {"generations": gens, "population": pop, "objective": "speed"}})
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         (out / "config.toml").write_text(config.to_toml(cfg))
-    flex_cfg = config.merge(cfg, {"shaft": {"flex": "R"}})
-    prob = run.make_problem(flex_cfg)
-    steps = run.make_steps(flex_cfg, prob)
-    base = prob.sim.default_params
-    rows, curves, fixed_rows = [], {}, []
-    flexes = [f for f in sw["flexes"] if f != "rigid"]
-    params = {f: flex_params(cfg, f, base) for f in flexes}
-    best_by_flex = {}
-    for f in flexes:
-        p, cpm, fcpm = params[f]
-        log(f"flex {f} ({cpm:.0f} cpm, model {fcpm:.1f} cpm): optimising {gens} generations x {pop}")
-        res = run.optimise(flex_cfg, None, prob=prob, log=lambda s: None, base=p, step_fns=steps)
-        best_by_flex[f] = res["best_x"]
-        _, rep, fit = run.evaluate_member(prob, res["best_x"], p)
-        rows.append(_row(f, cpm, fcpm, np.asarray(p.stiffness), "optimised", fit, rep))
-        log("  " + report.format_report(rep).splitlines()[1])
-    if "rigid" in sw["flexes"]:
-        rig_cfg = config.merge(cfg, {"shaft": {"flex": "rigid"}})
-        rprob = run.make_problem(rig_cfg)
+    prob = run.make_problem(config.merge(cfg, {"shaft": {"flex": "R"}}))
+    params = {f: flex_params(cfg, f, prob.default_params) for f in sw.flexes if f != "rigid"}
+    rows, best = _optimise_flexes(prob, params, log)
+    if "rigid" in sw.flexes:
+        rprob = run.make_problem(config.merge(cfg, {"shaft": {"flex": "rigid"}}))
         log(f"rigid club: optimising {gens} generations x {pop}")
-        res = run.optimise(rig_cfg, None, prob=rprob, log=lambda s: None)
+        res = run.optimise(rprob, None, log=lambda s: None)
         _, rep, fit = run.evaluate_member(rprob, res["best_x"])
         rows.append(_row("rigid", np.inf, np.inf, None, "optimised", fit, rep))
-    # one fixed swing (the R shaft's optimum, else the config's timing) with every flexible shaft:
-    # a single vmap over the stacked shaft parameters
-    x_fixed = best_by_flex.get("R", simulate.timing_vector(cfg))
-    stacked = jax.tree_util.tree_map(lambda *a: jnp.stack(a), *[params[f][0] for f in flexes])
-    timing = jnp.broadcast_to(jnp.asarray(x_fixed[:8]), (len(flexes), 8))
-    summ = prob.sim.batch_summary(timing, stacked, prob.ref)
-    for i, f in enumerate(flexes):
-        s_i = jax.tree_util.tree_map(lambda a, i=i: a[i], summ)
-        rep = report.swing_report(s_i)
-        _, cpm, fcpm = params[f]
-        fixed_rows.append(_row(f, cpm, fcpm, np.asarray(params[f][0].stiffness), "fixed", np.nan, rep))
-        tr, _, _ = prob.sim.trajectory(jnp.asarray(x_fixed[:8]), params[f][0])
-        curves[f] = (np.asarray(tr), rep["impact_time_s"])
+    # the fixed swing: the R shaft's optimum, else the config's timing
+    x_fixed = best.get("R", controls.ravel(controls.from_config(prob.objective.controls, cfg.timing), xp=np))
+    fixed_rows, curves = _fixed_swing(prob, params, np.asarray(x_fixed))
     table = rows + fixed_rows
     for r in table:
         log("  ".join(str(round(x, 2)) if isinstance(x, float) else str(x) for x in r))
     if out is not None:
-        with open(out / "sweep.csv", "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(COLS)
-            for r in table:
-                w.writerow([f"{x:.5g}" if isinstance(x, float) else x for x in r])
-        plots.sweep_figures(table, COLS, curves, out)
-        print(f"results in {out}/: sweep.csv, sweep_deflections.png, sweep_vs_cpm.png")
+        _write(out, table, curves)
     return 0

@@ -3,12 +3,13 @@
 import numpy as np
 import pytest
 
-from swing_mjx import config, contributions, model, native, simulate
+from swing_mjx import config, contributions, controls, model, native, simulate
+from swing_mjx.names import JOINTS
 from swing_mjx.simulate import COL
 
 
 def _swing(built, cfg, n_steps=1500):
-    return native.trajectory(built, cfg, simulate.timing_vector(cfg), n_steps)
+    return native.trajectory(built, cfg, controls.from_config(controls.Timing, cfg.timing), n_steps)
 
 
 def test_split_sums_to_the_clubhead_velocity(built, cfg):
@@ -50,4 +51,4 @@ def test_report_without_impact_has_no_split(built, cfg):
     rows, qpos, qvel = _swing(built, cfg, 50)
     r = contributions.report(built, rows, qpos, qvel, None)
     assert r["velocity_contribution_mps"] is None
-    assert set(r["generator_work_j"]) == set(model.ARM_JOINTS)
+    assert set(r["generator_work_j"]) == set(JOINTS)

@@ -1,5 +1,7 @@
 """Geometry and outcome measures on poses whose answers are known by hand."""
 
+import dataclasses
+
 import mujoco
 import numpy as np
 import pytest
@@ -20,12 +22,12 @@ def pose(built, q_deg, shaft_q=None):
 
 
 def test_axes_follow_the_config(built, cfg):
-    g, gc = built.geom, cfg["geometry"]
+    g, gc = built.geom, cfg.geometry
     assert np.degrees(np.arccos(g.tz[2])) == pytest.approx(30.0)
     assert g.tz[1] < 0  # tilted toward the ball
-    assert np.degrees(np.arccos(g.sz[2])) == pytest.approx(gc["shoulder_axis_tilt_deg"], abs=1e-9)
+    assert np.degrees(np.arccos(g.sz[2])) == pytest.approx(gc.shoulder_axis_tilt_deg, abs=1e-9)
     assert np.degrees(np.arctan2(g.sz[1], g.sz[0])) == pytest.approx(
-        (gc["shoulder_axis_azimuth_deg"] + 180) % 360 - 180, abs=1e-9
+        (gc.shoulder_axis_azimuth_deg + 180) % 360 - 180, abs=1e-9
     )
     assert np.linalg.norm(g.shoulder - g.hub) == pytest.approx(0.20)
     assert abs(g.wrist_axis @ g.arm_dir) < 1e-12  # the wrist hinge is perpendicular to the arm
@@ -39,29 +41,28 @@ def test_axes_follow_the_config(built, cfg):
 
 
 def test_top_of_backswing_is_the_configured_pose(built, cfg):
-    g, gc = built.geom, cfg["geometry"]
-    _, s, p = pose(built, cfg["initial"]["q_deg"])
+    g, gc = built.geom, cfg.geometry
+    _, s, p = pose(built, cfg.initial.q_deg)
     trail, hub, lead, wrist, rc = p[0], p[1], p[2], p[3], p[7]
     assert lead[1] < hub[1] and trail[1] > hub[1]  # shoulders turned: lead toward the ball
     arm = (wrist - lead) / np.linalg.norm(wrist - lead)
     assert arm == pytest.approx(
-        geometry.direction(gc["top_arm_elevation_deg"], gc["top_arm_azimuth_deg"]), abs=1e-9
+        geometry.direction(gc.top_arm_elevation_deg, gc.top_arm_azimuth_deg), abs=1e-9
     )
     club = (rc - wrist) / np.linalg.norm(rc - wrist)
-    assert np.degrees(np.arccos(-arm @ club)) == pytest.approx(cfg["initial"]["q_deg"][3], abs=1e-6)
-    assert club == pytest.approx(geometry.club_at_top(g, cfg["initial"]["q_deg"]), abs=1e-9)
+    assert np.degrees(np.arccos(-arm @ club)) == pytest.approx(cfg.initial.q_deg[3], abs=1e-6)
+    assert club == pytest.approx(geometry.club_at_top(g, cfg.initial.q_deg), abs=1e-9)
 
 
 def test_wrist_axis_reading_by_hand():
     """wrist_axis_deg = 0 puts the wrist hinge along Sz's part perpendicular to the arm at the top;
     90 turns it a right angle about the arm; 180 is the same line the other way (no hidden flip)."""
-    seg = config.segments(config.defaults())
-    gc = config.defaults()["geometry"]
-    q0 = config.defaults()["initial"]["q_deg"]
+    d = config.Config()
+    seg, gc, q0 = d.segments, d.geometry, d.initial.q_deg
     r_top = geometry.rot
     ws = {}
     for a in (0.0, 90.0, 180.0):
-        g = geometry.derive(gc | {"wrist_axis_deg": a}, seg, q0)
+        g = geometry.derive(dataclasses.replace(gc, wrist_axis_deg=a), seg, q0)
         r = r_top(g.sz, np.deg2rad(q0[1]))
         ws[a], arm = r @ g.wrist_axis, r @ g.arm_dir
     perp = g.sz - (g.sz @ arm) * arm
@@ -75,8 +76,8 @@ def test_address_is_the_lowest_point_of_the_arc(built, cfg):
     q = np.rad2deg(built.address_q)
     z = [pose(built, q + [0, dq, 0, 0])[1]["rc_z"] for dq in (-2.0, 0.0, 2.0)]
     assert z[1] < z[0] and z[1] < z[2]
-    assert z[1] == pytest.approx(cfg["geometry"]["ball_height"], abs=1e-7)  # the MJCF holds 9 digits
-    assert q[2] == pytest.approx(cfg["geometry"]["address_q_arm_deg"])
+    assert z[1] == pytest.approx(cfg.geometry.ball_height, abs=1e-7)  # the MJCF holds 9 digits
+    assert q[2] == pytest.approx(cfg.geometry.address_q_arm_deg)
 
 
 @pytest.fixture(scope="module")
@@ -91,7 +92,7 @@ def test_ball_offset_moves_the_ball_from_the_address_point(built, square, cfg):
     q = np.rad2deg(built.address_q)
     _, s, _ = pose(built, q)
     rc = np.array([s["rc_x"], s["rc_y"], s["rc_z"]])
-    assert built.ball - rc == pytest.approx(cfg["geometry"]["ball_offset"], abs=1e-7)
+    assert built.ball - rc == pytest.approx(cfg.geometry.ball_offset, abs=1e-7)
 
 
 def test_address_pose_puts_the_head_at_the_ball_square(square):
@@ -139,7 +140,7 @@ def test_camera_axes():
 
 
 def test_clamped_calibration_numbers(cfg):
-    k, c, f = shaft.calibrate(cfg)
+    k, c, f = shaft.calibrate(cfg.shaft, cfg.segments)
     assert f == pytest.approx(250.0, rel=1e-9)
-    assert k[0] / k[-1] == pytest.approx(cfg["shaft"]["butt_tip_ratio"])
+    assert k[0] / k[-1] == pytest.approx(cfg.shaft.butt_tip_ratio)
     assert np.all(c > 0)

@@ -44,7 +44,7 @@ def test_force_velocity():
 
 
 def test_torque_scales(cfg):
-    p = muscles.numpy_params(muscles.MuscleParams.from_config(cfg))
+    p = muscles.numpy_params(muscles.MuscleParams.from_config(cfg.muscles))
     on, dur = np.zeros(4), np.ones(4)
     full = muscles.torque(1.0, np.zeros(4), on, dur, p, xp=np)
     assert np.allclose(full, [200, 160, 60, 90], rtol=1e-6)

@@ -3,21 +3,31 @@
 import numpy as np
 import pytest
 
-from swing_mjx import native, simulate
+from swing_mjx import controls, native
 
 
-def test_population_rollout_matches_single_swing_loop(built, cfg):
+def test_population_rollout_matches_single_swing_loop(built, cfg, timing):
+    """Two members that differ in timing and in the validation scales (honoured by both loops)."""
     n = 400
-    x = np.stack([simulate.timing_vector(cfg), simulate.timing_vector(cfg) * 0.8])
+    x = np.stack([controls.ravel(timing, xp=np), controls.ravel(timing, xp=np) * 0.8])
     x[:, 4:] = 0.3
-    final = native.population_rollout(built, cfg, x, n, threads=2)
+    x = np.concatenate([x, [[1.0, 1.0], [1.2, 0.8]]], axis=1)
+    genes = controls.unravel(controls.ScaledTiming, x)
+    final = native.population_rollout(built, cfg, genes, n, threads=2)
     nq = built.mj.nq
     for i in range(2):
-        rows, _, _ = native.trajectory(built, cfg, x[i], n + 1)
+        rows, _, _ = native.trajectory(built, cfg, controls.unravel(controls.ScaledTiming, x[i]), n + 1)
         # the trajectory's row k holds the state at the start of step k: row n is after n steps
         q = np.deg2rad(rows[n, 1:5]) - np.array([0, 0, 0, np.pi])
         assert np.allclose(final[i, 1 : 1 + 4], q, atol=1e-9)
     assert not np.allclose(final[0, 1 : 1 + nq], final[1, 1 : 1 + nq])
+    # the scales act: the same timing with other scales ends elsewhere
+    a, b = x[1].copy(), x[1].copy()
+    b[8:] = [1.3, 1.3]
+    other = native.population_rollout(
+        built, cfg, controls.unravel(controls.ScaledTiming, np.stack([a, b])), n, 2
+    )
+    assert not np.allclose(other[0, 1:5], other[1, 1:5])
 
 
 @pytest.mark.slow
@@ -33,5 +43,6 @@ def test_bench_quick_json():
         check=True,
     )
     res = json.loads(out.stdout)
-    assert res["ratio_mjx_over_native"] > 0
+    assert 0.05 < res["ratio_mjx_over_native"] < 50  # both sides ran the same swings, timed
+    assert set(res["ratio_by_population"]) == {"64", "256", "1024"}
     assert {r["population"] for r in res["mjx"]} == {64, 256, 1024}

@@ -1,28 +1,26 @@
 """MJX against MuJoCo's C step on the same generated model; physics invariants."""
 
-import jax.numpy as jnp
 import mujoco
 import numpy as np
 import pytest
 
-from swing_mjx import config, model, native, simulate
+from swing_mjx import config, model, native, run, simulate
 
 
 @pytest.fixture(scope="module")
-def both(sim, built, cfg):
-    tv = simulate.timing_vector(cfg)
-    rows, _, _ = sim.trajectory(jnp.asarray(tv), sim.default_params)
-    ref, _, _ = native.trajectory(built, cfg, tv, sim.n_steps)
+def both(su, built, cfg, timing, params):
+    rows, _, _ = run.trajectory_jit(su, timing, params)
+    ref, _, _ = native.trajectory(built, cfg, timing, su.n_steps)
     return np.asarray(rows), ref
 
 
-def test_mjx_matches_c_over_the_whole_downswing(both, sim, cfg):
+@pytest.fixture(scope="module")
+def s(su, timing, params):
+    return run.summary_jit(su, timing, params, simulate.Ref.none())
+
+
+def test_mjx_matches_c_over_the_whole_downswing(both, s):
     """From the top to impact (past it the club keeps whirling and float32 drift grows)."""
-    s = sim.summary(
-        jnp.asarray(simulate.timing_vector(cfg)),
-        sim.default_params,
-        simulate.Ref.none(),
-    )
     c = simulate.COL
     n = int(np.searchsorted(both[0][:, c["t"]], float(s.at_impact[c["t"]]))) + 1
     assert bool(s.impact) and n > 1500  # impact at ~0.35 s: most of the horizon is compared
@@ -34,16 +32,15 @@ def test_mjx_matches_c_over_the_whole_downswing(both, sim, cfg):
     assert np.abs(rows[:, c["toe"]] - ref[:, c["toe"]]).max() < 1e-3  # m
 
 
-def test_summary_matches_trajectory(sim, both, cfg):
+def test_summary_matches_trajectory(both, s, built):
     rows, _ = both
-    s = sim.summary(jnp.asarray(simulate.timing_vector(cfg)), sim.default_params, simulate.Ref.none())
     assert bool(s.impact)
     c = simulate.COL
     t = float(s.at_impact[c["t"]])
     k = int(np.searchsorted(rows[:, 0], t))
     x0, x1 = rows[k - 1, c["rc_x"]], rows[k, c["rc_x"]]
-    assert x0 < sim.built.ball[0] <= x1  # the two steps that bracket the crossing
-    assert float(s.at_impact[c["rc_x"]]) == pytest.approx(sim.built.ball[0], abs=1e-5)
+    assert x0 < built.ball[0] <= x1  # the two steps that bracket the crossing
+    assert float(s.at_impact[c["rc_x"]]) == pytest.approx(built.ball[0], abs=1e-5)
     before = rows[:k, c["toe"]]
     assert float(s.toe_max) == pytest.approx(max(before.max(), rows[k, c["toe"]]), abs=1e-6)
 

@@ -6,7 +6,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from swing_mjx import geometry, readings, simulate
+from swing_mjx import geometry, readings, run, simulate
 
 OTHER = {
     "wrist_axis_deg": 25.0,
@@ -16,20 +16,30 @@ OTHER = {
 }
 
 
-def test_a_traced_reading_runs_as_its_own_model(cfg, built, sim):
+def test_a_traced_reading_runs_as_its_own_model(cfg, built, su, params, timing):
     """One compiled simulation, another reading's frames and axes passed in as values, gives what
     that reading's own model gives."""
     c, b = readings.build_reading(cfg, OTHER)
     assert readings.same_structure(built, b)
     assert not np.allclose(b.mj.body_quat, built.mj.body_quat)
-    x = jnp.asarray(simulate.timing_vector(cfg))
-    p = dataclasses.replace(sim.default_params, geometry=simulate.GeometryParams.from_built(b))
-    traced = sim.summary(x, p, simulate.Ref.none())
-    own = simulate.make(b, c).summary(x, simulate.default_params(b, c), simulate.Ref.none())
+    p = dataclasses.replace(params, geometry=simulate.GeometryParams.from_built(b))
+    traced = run.summary_jit(su, timing, p, simulate.Ref.none())
+    own = run.summary_jit(
+        simulate.setup(b, c), timing, simulate.default_params(b, c.timing), simulate.Ref.none()
+    )
     assert bool(own.impact) and bool(traced.impact)
     # float32 over ~1700 steps, constants folded differently: equal to 1e-4, where a wrong frame or
     # axis differs at order 1
-    for f in ("at_impact", "toe_max", "lead_min", "plane_max", "torque_peak", "q_min"):
+    for f in (
+        "at_impact",
+        "toe_max",
+        "lead_min",
+        "plane_max",
+        "torque_peak",
+        "q_min",
+        "q_max",
+        "chest_gap_min",
+    ):
         np.testing.assert_allclose(getattr(traced, f), getattr(own, f), rtol=1e-4, atol=1e-4, err_msg=f)
 
 

@@ -21,17 +21,17 @@ TINY = [
 def tiny():
     cfg = config.load("configs/quick.toml", TINY)
     prob = run.make_problem(cfg)
-    return cfg, prob, run.make_steps(cfg, prob)
+    return cfg, prob, run.make_steps(prob)
 
 
 def test_same_seed_same_result_and_resume_equals_uninterrupted(tiny, tmp_path):
     cfg, prob, steps = tiny
-    a = run.optimise(cfg, tmp_path / "a", prob=prob, step_fns=steps, log=lambda s: None)
-    b = run.optimise(cfg, tmp_path / "b", prob=prob, step_fns=steps, log=lambda s: None)
+    a = run.optimise(prob, tmp_path / "a", step_fns=steps, log=lambda s: None)
+    b = run.optimise(prob, tmp_path / "b", step_fns=steps, log=lambda s: None)
     assert np.array_equal(a["best_x"], b["best_x"]) and a["best_f"] == b["best_f"]
     # "kill" a run after generation 2 (its last checkpoint), then resume it
-    run.optimise(cfg, tmp_path / "c", prob=prob, step_fns=steps, log=lambda s: None, stop_after=2)
-    c = run.optimise(cfg, tmp_path / "c", resume=True, prob=prob, step_fns=steps, log=lambda s: None)
+    run.optimise(prob, tmp_path / "c", step_fns=steps, log=lambda s: None, stop_after=2)
+    c = run.optimise(prob, tmp_path / "c", resume=True, step_fns=steps, log=lambda s: None)
     assert np.array_equal(a["best_x"], c["best_x"]) and a["best_f"] == c["best_f"]
     assert np.array_equal(np.asarray(a["state"].pop), np.asarray(c["state"].pop))
     assert np.array_equal(a["history"][:, :6], c["history"][:, :6])
@@ -74,10 +74,21 @@ def test_optimise_cli_writes_run_directory(tmp_path, capsys):
     assert str(out) in capsys.readouterr().out
 
 
-def test_simulate_cli_json_and_out(tmp_path, capsys):
-    out = tmp_path / "sim"
-    assert cli.main(["simulate", "configs/paper.toml", "--json", "--out", str(out)]) == 0
-    r = json.loads(capsys.readouterr().out)
+@pytest.fixture(scope="module")
+def simulated(tmp_path_factory):
+    """`simulate --json --out` on the default config, in this process: (report, out dir)."""
+    import contextlib
+    import io
+
+    out = tmp_path_factory.mktemp("sim")
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        assert cli.main(["simulate", "configs/paper.toml", "--json", "--out", str(out)]) == 0
+    return json.loads(buf.getvalue()), out
+
+
+def test_simulate_cli_json_and_out(simulated):
+    r, out = simulated
     for k in (
         "impact_time_s",
         "clubhead_velocity_mps",
@@ -114,14 +125,14 @@ def test_gradient_polish_never_returns_worse(tiny):
     from swing_mjx import polish
 
     cfg, prob, steps = tiny
-    a = run.optimise(cfg, None, prob=prob, step_fns=steps, log=lambda s: None)
+    a = run.optimise(prob, None, step_fns=steps, log=lambda s: None)
     res = polish.polish(prob, a["best_x"], 2, 0.001, log=lambda s: None)
     assert res["fitness"] >= res["ga_fitness"] == pytest.approx(a["best_f"], abs=1e-4)
     assert np.all(res["x"] >= prob.lo) and np.all(res["x"] <= prob.hi)
 
 
-def test_simulate_json_stdout_is_one_json_object():
-    """In a fresh process (MJX's import notices must not reach stdout)."""
+def test_simulate_json_stdout_is_one_json_object(simulated):
+    """In a fresh process (MJX's import notices must not reach stdout), the same report."""
     import subprocess
     import sys
 
@@ -133,12 +144,10 @@ def test_simulate_json_stdout_is_one_json_object():
             "simulate",
             "configs/paper.toml",
             "--json",
-            "--set",
-            "sim.horizon=0.35",
         ],
         capture_output=True,
         text=True,
         check=True,
     )
     r = json.loads(out.stdout)
-    assert r["impact"] and r["clubhead_velocity_mps"][0] > 10
+    assert r == simulated[0]

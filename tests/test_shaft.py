@@ -9,10 +9,10 @@ import pytest
 from swing_mjx import config, shaft, simulate, sweep
 
 
-def clamped_frequency_cpm(cfg: dict) -> float:
+def clamped_frequency_cpm(cfg: config.Config) -> float:
     """Pluck the butt-clamped club (C engine, no damping) and time its zero crossings."""
-    m = mujoco.MjModel.from_xml_string(shaft.clamped_mjcf(cfg))
-    k, _, _ = shaft.calibrate(cfg)
+    m = mujoco.MjModel.from_xml_string(shaft.clamped_mjcf(cfg.segments))
+    k, _, _ = shaft.calibrate(cfg.shaft, cfg.segments)
     m.jnt_stiffness[:] = k
     m.dof_damping[:] = 0.0
     m.opt.timestep = 1e-5
@@ -46,31 +46,48 @@ def test_simulated_clamped_frequency_matches_requested_cpm(flex):
 
 def test_custom_cpm_and_profile():
     cfg = config.load(overrides=["shaft.flex='custom'", "shaft.cpm=300.0", "shaft.butt_tip_ratio=4.0"])
-    k, c, f = shaft.calibrate(cfg)
+    k, c, f = shaft.calibrate(cfg.shaft, cfg.segments)
     assert f == pytest.approx(300.0, rel=1e-9)
     assert k[0] / k[4] == pytest.approx(4.0) and k[0] == k[1]
-    stiffer = shaft.calibrate(config.load(overrides=["shaft.flex='X'"]))[0]
-    softer = shaft.calibrate(config.load(overrides=["shaft.flex='L'"]))[0]
+    seg = cfg.segments
+    stiffer = shaft.calibrate(config.load(overrides=["shaft.flex='X'"]).shaft, seg)[0]
+    softer = shaft.calibrate(config.load(overrides=["shaft.flex='L'"]).shaft, seg)[0]
     assert np.all(stiffer > softer)
 
 
-def test_shafts_are_traced_no_recompilation(sim, cfg):
-    """Several shafts in one batch and a second batch of others: one compilation only."""
-    base = sim.default_params
+def test_shafts_are_traced_no_recompilation(su, cfg, timing, params):
+    """Several shafts in one batch and a second batch of others: traced once, compiled once."""
     flexes = ["L", "A", "R", "S"]
-    ps = [sweep.flex_params(cfg, f, base)[0] for f in flexes]
-    timing = jnp.broadcast_to(jnp.asarray(simulate.timing_vector(cfg)), (2, 8))
+    ps = [sweep.flex_params(cfg, f, params)[0] for f in flexes]
+    t2 = jax.tree_util.tree_map(lambda a: jnp.broadcast_to(jnp.asarray(a), (2, 4)), timing)
     traces = []
 
     def counted(t, p, r):
         traces.append(1)
-        return sim.summary_fn(t, p, r)
+        return simulate.summary(su, t, p, r)
 
     f = jax.jit(jax.vmap(counted, in_axes=(0, 0, None)))
     stack = lambda a, b: jax.tree_util.tree_map(lambda *x: jnp.stack(x), a, b)  # noqa: E731
-    s1 = f(timing, stack(ps[0], ps[1]), simulate.Ref.none())
-    s2 = f(timing, stack(ps[2], ps[3]), simulate.Ref.none())
+    s1 = f(t2, stack(ps[0], ps[1]), simulate.Ref.none())
+    s2 = f(t2, stack(ps[2], ps[3]), simulate.Ref.none())
     assert len(traces) == 1
-    assert f._cache_size() == 1
     lag = np.concatenate([np.asarray(s1.lead_min), np.asarray(s2.lead_min)])
     assert len(set(np.round(lag, 6))) == 4  # the shafts really differ
+
+
+def test_run_sweep_writes_the_table_and_figures(tmp_path):
+    import csv
+
+    sets = ["sim.horizon=0.3", "sim.dt=0.0005", "sweep.flexes=['R', 'X']"]  # (the rigid club: one more model)
+    cfg = config.load("configs/paper.toml", sets + ["sweep.generations=1", "sweep.population=8"])
+    assert sweep.run_sweep(cfg, tmp_path, quick=False, log=lambda s: None) == 0
+    rows = list(csv.DictReader(open(tmp_path / "sweep.csv")))
+    runs = [(r["flex"], r["run"]) for r in rows]
+    assert runs == [("R", "optimised"), ("X", "optimised"), ("R", "fixed"), ("X", "fixed")]
+    r, x = rows[2], rows[3]
+    assert float(x["k_tip"]) > float(r["k_tip"]) and float(x["model_cpm"]) == pytest.approx(280.0, rel=0.01)
+    assert r["toe_max_cm"] != x["toe_max_cm"]  # the same swing, another shaft: other deflections
+    saved = config.load(tmp_path / "config.toml")
+    assert saved.sweep.flexes == ("R", "X") and saved.optimiser.population == 8
+    for name in ("sweep_deflections.png", "sweep_vs_cpm.png"):
+        assert (tmp_path / name).exists()

@@ -1,15 +1,10 @@
 """The validation objective on the shipped synthetic golfer: the true controls fit, others do not."""
 
-import sys
-
 import jax
 import jax.numpy as jnp
 import numpy as np
 
-from swing_mjx import config, run
-
-sys.path.insert(0, "experiments")
-from make_example_golfer import TRUE  # noqa: E402
+from swing_mjx import config, controls, run
 
 
 def test_true_controls_fit_the_synthetic_golfer_and_perturbed_ones_do_not():
@@ -17,19 +12,22 @@ def test_true_controls_fit_the_synthetic_golfer_and_perturbed_ones_do_not():
     prob = run.make_problem(cfg)
     g = prob.golfer
     assert np.all(g.r2 > 0.99)
-    true = np.array(TRUE["onset"] + TRUE["duration"] + [TRUE["tm_scale"], TRUE["omega_scale"]])
+    truth = config.load("configs/golfer_example_truth.toml").timing  # the controls that made the file
+    true = np.asarray(controls.ravel(controls.from_config(controls.ScaledTiming, truth), xp=np))
     late = true.copy()
     late[1] += 0.03  # shoulder on 30 ms later
     weak = true.copy()
     weak[8] = 0.8  # 20 % weaker muscles
-    f, _, _ = jax.jit(prob.evaluate)(jnp.asarray(np.stack([true, late, weak])), prob.sim.default_params)
+    f, _, _ = jax.jit(run.evaluate, static_argnums=0)(
+        prob, jnp.asarray(np.stack([true, late, weak])), prob.default_params
+    )
     rmse = -np.asarray(f)
     assert rmse[1] > 2 * rmse[0] and rmse[2] > 2 * rmse[0]
     # per angle, the true controls miss the fitted curves by no more than the fit misses the data
     # itself (the 0.5 deg noise, and the 6th-degree polynomial: the club's fast release near impact
     # is what it follows worst)
-    timing, p = prob.member(jnp.asarray(true), prob.sim.default_params)
-    s = prob.sim.summary(timing, p, prob.ref)
+    timing, p = run.member(prob, jnp.asarray(true), prob.default_params)
+    s = run.summary_jit(prob.setup, timing, p, prob.ref)
     per_angle = np.sqrt(np.asarray(s.sse) / int(s.n_ref))
     fit = np.sqrt(np.mean((np.stack([np.polyval(c, g.t) for c in g.coef], axis=1) - g.raw) ** 2, axis=0))
     assert np.all(per_angle <= fit + 0.1), (per_angle, fit)

@@ -1,0 +1,113 @@
+"""The package's structure: typed config sections, named genes, the objective registry, no import
+circles, short functions; and a third objective that plugs in with one registry entry."""
+
+import ast
+import dataclasses
+import pathlib
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from swing_mjx import config, controls, objectives, run, simulate
+from swing_mjx.simulate import COL
+
+PKG = pathlib.Path(__file__).resolve().parent.parent / "swing_mjx"
+
+
+def test_config_sections_are_frozen_and_typed():
+    cfg = config.load()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        cfg.sim.dt = 1.0
+    c2 = config.merge(cfg, {"sim": {"dt": 0.0001}, "segments.arm": {"mass": 4.0}})
+    assert (cfg.sim.dt, cfg.segments.arm.mass) == (0.0002, 3.431)  # the original is untouched
+    assert (c2.sim.dt, c2.segments.arm.mass) == (0.0001, 4.0)
+    assert isinstance(cfg.timing.onset, tuple) and isinstance(cfg.optimiser.population, int)
+    # every key has a unit, and the TOML written back names every section
+    text = config.to_toml(cfg)
+    for name, sec in config.sections(cfg).items():
+        assert f"[{name}]" in text
+        assert all(f.metadata["unit"] for f in config.keys(sec).values())
+
+
+def test_unknown_objective_is_one_line_naming_the_known_ones():
+    with pytest.raises(config.ConfigError, match="known: speed, validate"):
+        objectives.get("fastest")
+
+
+def test_genes_ravel_and_unravel_like_a_pytree():
+    x = np.arange(20, dtype=float).reshape(2, 10)
+    c = controls.unravel(controls.ScaledTiming, x)
+    assert c.onset.shape == (2, 4) and c.tm_scale.shape == (2,)
+    assert np.array_equal(controls.ravel(c, xp=np), x)
+    assert controls.names(controls.ScaledTiming)[:2] == ("onset_torso", "onset_shoulder")
+    assert controls.names(controls.ScaledTiming)[8:] == ("tm_scale", "omega_scale")
+    lo, hi = controls.bounds(controls.ScaledTiming, config.Optimiser())
+    assert lo.tolist() == [0.0] * 8 + [0.7, 0.7] and hi[4] == 0.40
+    timing, over = controls.split(c)
+    assert set(over) == {"tm_scale", "omega_scale"} and np.array_equal(timing.duration, x[:, 4:8])
+
+
+def _package_imports() -> dict[str, set[str]]:
+    graph = {}
+    for p in PKG.glob("*.py"):
+        deps = set()
+        for node in ast.walk(ast.parse(p.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level == 1:
+                deps |= {node.module} if node.module else {a.name for a in node.names}
+        graph[p.stem] = deps
+    return graph
+
+
+def test_no_import_circles():
+    """Also counting imports inside functions."""
+    graph = _package_imports()
+    state: dict[str, int] = {}
+
+    def visit(m: str, path: list[str]) -> None:
+        if state.get(m) == 1:
+            pytest.fail("import circle: " + " -> ".join(path + [m]))
+        if state.get(m) == 2 or m not in graph:
+            return
+        state[m] = 1
+        for d in sorted(graph[m]):
+            visit(d, path + [m])
+        state[m] = 2
+
+    for m in sorted(graph):
+        visit(m, [])
+
+
+def test_no_long_functions():
+    long = []
+    for p in PKG.glob("*.py"):
+        for node in ast.walk(ast.parse(p.read_text())):
+            if isinstance(node, ast.FunctionDef) and node.end_lineno - node.lineno + 1 > 60:
+                long.append(f"{p.name}:{node.name}")
+    assert not long
+
+
+def _total_speed(s: simulate.Summary, ball: jax.Array, pen: config.Penalty) -> jax.Array:
+    """A third objective: the clubhead's whole speed at impact minus the same penalties."""
+    v = s.at_impact[COL["v_x"] : COL["v_z"] + 1]
+    hit = jnp.where(s.impact, jnp.sqrt(v @ v), 0.0)
+    return hit - sum(objectives.penalties(s, ball, pen).values())
+
+
+@pytest.fixture
+def total_speed():
+    obj = objectives.register(objectives.Objective("total_speed", controls.Timing, "m/s", _total_speed))
+    yield obj
+    del objectives.OBJECTIVES["total_speed"]
+
+
+def test_a_third_objective_is_one_registry_entry(total_speed, su):
+    cfg = config.load("configs/paper.toml", ["optimiser.objective='total_speed'"])
+    prob = run.make_problem(cfg, su)
+    assert prob.objective is total_speed and prob.names == controls.names(controls.Timing)
+    x = controls.ravel(controls.from_config(controls.Timing, cfg.timing), xp=np)
+    _, rep, f = run.evaluate_member(prob, x)
+    speed = rep["clubhead_speed_mps"] - sum(rep["penalties"].values())
+    assert f == pytest.approx(speed, abs=1e-3) and rep["objective"] == "total_speed"
+    assert f > rep["clubhead_velocity_mps"][0] - sum(rep["penalties"].values())  # not Gx
