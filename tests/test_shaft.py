@@ -86,7 +86,7 @@ def test_run_sweep_writes_the_table_and_figures(tmp_path):
     assert runs == [("R", "optimised"), ("X", "optimised"), ("R", "fixed"), ("X", "fixed")]
     r, x = rows[2], rows[3]
     assert float(x["k_tip"]) > float(r["k_tip"]) and float(x["model_cpm"]) == pytest.approx(280.0, rel=0.01)
-    assert r["toe_max_cm"] != x["toe_max_cm"]  # the same swing, another shaft: other deflections
+    assert r["lag_max_cm"] != x["lag_max_cm"]  # the same swing, another shaft: other deflections
     saved = config.load(tmp_path / "config.toml")
     assert saved.sweep.flexes == ("R", "X") and saved.optimiser.population == 8
     for name in ("sweep_deflections.png", "sweep_vs_cpm.png"):
