@@ -3,7 +3,7 @@
 Both sides run the full downswing with the muscle law on the model the config generates, at the
 config's time step and horizon:
 
-* MJX: `run.evaluate` of the config's problem, i.e. the scan with the muscle law, impact detection and the
+* MJX: `run.batch_evaluate` of the config's problem (through the CPU lowering where it is on), i.e. the scan with the muscle law, impact detection and the
   speed fitness, `vmap`ped over the population and sharded over one XLA host device per core;
 * native: `mujoco.rollout` stepping the whole population one step at a time on all cores (a
   persistent thread pool), the muscle law in numpy between steps (it needs each member's joint
@@ -52,12 +52,12 @@ def mjx_eval(prob: run.Problem, pop: int, repeats: int = 2) -> dict:
     x = _pop(jax.random.PRNGKey(pop), prob, pop)
     if shard is not None:
         x = jax.device_put(x, shard)
-    f = jax.jit(run.evaluate, static_argnums=0)
+    f = jax.jit(run.batch_evaluate(prob, pop))
     base = prob.default_params
     t0 = time.perf_counter()
-    jax.block_until_ready(f(prob, x, base))
+    jax.block_until_ready(f(x, base))
     first = time.perf_counter() - t0
-    sec = _time(lambda: jax.block_until_ready(f(prob, x, base)), repeats)
+    sec = _time(lambda: jax.block_until_ready(f(x, base)), repeats)
     steps = prob.setup.n_steps
     return {
         "population": pop,
@@ -66,6 +66,7 @@ def mjx_eval(prob: run.Problem, pop: int, repeats: int = 2) -> dict:
         "swings_per_s": pop / sec,
         "steps_per_s": pop * steps / sec,
         "devices": len(jax.devices()) if shard is not None else 1,
+        "lowering": run.lowered(prob.cfg.sim, pop),
     }
 
 
@@ -75,10 +76,14 @@ def native_eval(prob: run.Problem, pop: int, repeats: int = 1) -> dict:
     c = controls.unravel(prob.objective.controls, x)
     few = controls.unravel(prob.objective.controls, x[: min(pop, 8)])
     built, cfg, n_steps = prob.setup.built, prob.cfg, prob.setup.n_steps
-    threads = os.cpu_count() or 1
+    threads, stop = os.cpu_count() or 1, cfg.sim.stop_at_impact
     native.population_rollout(built, cfg, few, 5, threads)  # warm the pool
-    sec = _time(lambda: native.population_rollout(built, cfg, c, n_steps, threads), repeats)
+    ran = []
+    sec = _time(
+        lambda: ran.append(native.population_rollout(built, cfg, c, n_steps, threads, stop)[1]), repeats
+    )
     return {
+        "steps_run": ran[-1],
         "population": pop,
         "seconds": sec,
         "swings_per_s": pop / sec,
@@ -128,7 +133,7 @@ cfg = config.load(sys.argv[4] or None, json.loads(sys.argv[2]))
 prob = run.make_problem(cfg)
 x = jax.numpy.tile(jax.numpy.asarray((prob.lo + prob.hi) / 2), (int(sys.argv[3]), 1))
 t1 = time.perf_counter()
-jax.block_until_ready(jax.jit(run.evaluate, static_argnums=0)(prob, x, prob.default_params))
+jax.block_until_ready(jax.jit(run.batch_evaluate(prob, x.shape[0]))(x, prob.default_params))
 t2 = time.perf_counter()
 import resource
 print(json.dumps({"import_build_s": t1 - t0, "compile_and_run_s": t2 - t1,

@@ -6,11 +6,12 @@ import json
 import sys
 from pathlib import Path
 
+import jax
 import jax.numpy as jnp
 import mujoco
 import numpy as np
 
-from . import config, contributions, controls, outcomes, plots, report, run, simulate
+from . import config, contributions, controls, model, native, outcomes, plots, report, run, simulate
 
 
 def _log(s: str) -> None:
@@ -36,12 +37,28 @@ def skeleton_points(built, qpos: np.ndarray) -> np.ndarray:
 
 
 def analyse(prob: run.Problem, x: np.ndarray) -> tuple[dict, tuple[np.ndarray, ...]]:
-    """One member's report, with where its clubhead speed came from, and its full trajectory."""
-    _, rep, _ = run.evaluate_member(prob, x)
-    timing, p = run.member(prob, jnp.asarray(x), prob.default_params)
-    rows, qpos, qvel = (np.asarray(a) for a in run.trajectory_jit(prob.setup, timing, p))
-    rep.update(contributions.report(prob.setup.built, rows, qpos, qvel, rep["impact_time_s"]))
+    """One member's report, with where its clubhead speed came from, and its full trajectory: the
+    swing re-simulated on the C engine at the report's accuracy (`sim.report_integrator`,
+    `sim.report_dt`); the search's own (MJX) fitness of it beside."""
+    _, _, search_f = run.evaluate_member(prob, x)
+    sim = prob.cfg.sim
+    rcfg = config.merge(prob.cfg, {"sim": {"integrator": sim.report_integrator, "dt": sim.report_dt}})
+    rb = model.build(rcfg)
+    genes = controls.unravel(prob.objective.controls, np.asarray(x))
+    rows, qpos, qvel = native.trajectory(rb, rcfg, genes, rcfg.sim.n_steps)
+    s = _rows_summary(rows, simulate.GeometryParams.from_built(rb), prob.ref)
+    rep, _ = run.summary_report(prob.objective, prob.cfg.penalty, s, jnp.asarray(rb.ball))
+    rep["search_fitness"] = search_f
+    rep["simulated_with"] = {
+        "engine": "MuJoCo C, float64",
+        "integrator": rcfg.sim.integrator,
+        "dt_s": rcfg.sim.dt,
+    }
+    rep.update(contributions.report(rb, rows, qpos, qvel, rep["impact_time_s"]))
     return rep, (rows, qpos, qvel)
+
+
+_rows_summary = jax.jit(simulate.summary_of_rows)
 
 
 def write_swing(

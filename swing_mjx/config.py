@@ -165,6 +165,16 @@ class Sim:
     horizon: float = _f(0.40, "s", _pos)
     integrator: str = _f("euler", "euler/rk4/implicitfast", _one_of("euler", "rk4", "implicitfast"))
     gravity: float = _f(9.81, "m/s^2", _nonneg)
+    # stop stepping once every member of a batch is past impact (and past the golfer reference's end)
+    stop_at_impact: bool = _f(True, "true/false")
+    chunk_steps: int = _f(25, "steps between stop checks", lambda v: v >= 1)
+    # the CPU lowering of the batched evaluation (lowering.py): "auto" = on where jax runs on CPU
+    lowering: str = _f("auto", "auto/on/off", _one_of("auto", "on", "off"))
+    # the swing a command reports (simulate, the optimum of optimise/validate) is re-simulated on the
+    # C engine in float64 at this accuracy: within 0.05 m/s and 0.3 cm of dt -> 0
+    # (docs/integrator_accuracy.md); the search runs at `integrator` and `dt`
+    report_integrator: str = _f("rk4", "euler/rk4/implicitfast", _one_of("euler", "rk4", "implicitfast"))
+    report_dt: float = _f(0.0002, "s", _pos)
 
     @property
     def n_steps(self) -> int:

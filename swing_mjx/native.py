@@ -13,9 +13,8 @@ import os
 import mujoco
 import numpy as np
 
-from . import config, controls, model, muscles, outcomes
+from . import config, controls, model, muscles, outcomes, simulate
 from .names import PAPER_OFFSET
-from .simulate import NS
 
 
 class _Law:
@@ -53,7 +52,7 @@ def trajectory(
 
     mujoco.mj_forward(m, d)
     mom_prev = momentum()
-    rows = np.zeros((n_steps, NS))
+    rows = np.zeros((n_steps, simulate.NS))
     qpos, qvel = np.zeros((n_steps, m.nq)), np.zeros((n_steps, m.nv))
     for k in range(n_steps):
         qpos[k], qvel[k] = d.qpos, d.qvel
@@ -69,14 +68,49 @@ def trajectory(
     return rows, qpos, qvel
 
 
+def sensed_model(built: model.Built, cfg: config.Config) -> mujoco.MjModel:
+    """The model with the clubhead point as a site and its position and velocity as sensors (what
+    the stop rule reads every step); the built model's shaft stiffness and damping copied."""
+    spec = mujoco.MjSpec.from_string(model.mjcf(cfg, built.geom, built.rigid))
+    spec.body("club_distal").add_site(name="clubhead", pos=[0.0, 0.0, built.head_depth])
+    for kind in (mujoco.mjtSensor.mjSENS_FRAMEPOS, mujoco.mjtSensor.mjSENS_FRAMELINVEL):
+        spec.add_sensor(type=kind, objtype=mujoco.mjtObj.mjOBJ_SITE, objname="clubhead")
+    m = spec.compile()
+    m.jnt_stiffness[:], m.dof_damping[:] = built.mj.jnt_stiffness, built.mj.dof_damping
+    return m
+
+
+class _Impact:
+    """The stop rule of simulate.summary on the sensed clubhead point: first crossing of the ball's
+    plane toward the target, in front of the golfer and below the hub; or a diverged state."""
+
+    def __init__(self, built: model.Built, p_size: int):
+        self.ball, self.hub_z = built.ball, float(built.geom.hub[2])
+        self.x_prev = np.full(p_size, np.nan)
+        self.done = np.zeros(p_size, bool)
+
+    def update(self, sens: np.ndarray, state: np.ndarray) -> None:
+        rc, v = sens[:, :3], sens[:, 3:6]
+        cross = (self.x_prev < self.ball[0]) & (rc[:, 0] >= self.ball[0]) & (v[:, 0] > 0)
+        cross &= (rc[:, 1] < 0) & (rc[:, 2] < self.hub_z)
+        self.done |= cross | ~np.all(np.isfinite(state), axis=1)
+        self.x_prev = rc[:, 0]
+
+
 def population_rollout(
-    built: model.Built, cfg: config.Config, c: controls.Controls, n_steps: int, threads: int | None = None
-) -> np.ndarray:
+    built: model.Built,
+    cfg: config.Config,
+    c: controls.Controls,
+    n_steps: int,
+    threads: int | None = None,
+    stop_at_impact: bool = False,
+) -> tuple[np.ndarray, int]:
     """Final states (P, nstate) of a population with genes `c` (leading axis P), stepped together
-    with `mujoco.rollout`."""
+    with `mujoco.rollout`, and the steps run. With `stop_at_impact`, stepping ends at the first
+    check (every `sim.chunk_steps`-ish steps, as simulate.summary) after every member's impact."""
     from mujoco import rollout
 
-    m = built.mj
+    m = sensed_model(built, cfg)
     law = _Law(cfg, c)
     p_size = law.onset.shape[0]
     threads = threads or os.cpu_count() or 1
@@ -87,26 +121,22 @@ def population_rollout(
     state0 = np.zeros(mujoco.mj_stateSize(m, spec))
     mujoco.mj_getState(m, d, state0, spec)
     state = np.tile(state0, (p_size, 1))
-    nq = m.nq
+    nq, chunk = m.nq, simulate.chunk_length(n_steps, cfg.sim.chunk_steps)
     models = [m] * p_size
     out = np.zeros((p_size, 1, state.shape[1]))
-    sens = np.zeros((p_size, 1, 0))
+    sens = np.zeros((p_size, 1, m.nsensordata))
+    impact = _Impact(built, p_size)
     # full-physics state layout: time, qpos, qvel, act, ...
     with rollout.Rollout(nthread=threads) as r:
-        for _ in range(n_steps):
+        for k in range(n_steps):
             t = state[0, 0]
             q = state[:, 1 : 1 + 4] + PAPER_OFFSET
             qd = state[:, 1 + nq : 1 + nq + 4]
             _, ctrl = law(t, q, qd)
-            r.rollout(
-                models,
-                datas,
-                state,
-                np.ascontiguousarray(ctrl[:, None, :]),
-                nstep=1,
-                skip_checks=True,
-                state=out,
-                sensordata=sens,
-            )
+            ctrl = np.ascontiguousarray(ctrl[:, None, :])
+            r.rollout(models, datas, state, ctrl, nstep=1, skip_checks=True, state=out, sensordata=sens)
             state = out[:, 0, :].copy()
-    return state
+            impact.update(sens[:, 0], state)  # the sensors hold the sample of t_k, like a row
+            if stop_at_impact and (k + 1) % chunk == 0 and impact.done.all():
+                return state, k + 1
+    return state, n_steps

@@ -8,6 +8,7 @@ best point seen and report whether the polish improved on the GA.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 
 import jax
@@ -21,6 +22,8 @@ from .run import Problem
 
 def polish(prob: Problem, x0: np.ndarray, steps: int, lr: float, log: Callable[[str], None] = print) -> dict:
     base = prob.default_params
+    # the gradient needs the fixed-length scan (a while loop has no reverse-mode derivative)
+    prob = dataclasses.replace(prob, setup=dataclasses.replace(prob.setup, stop_at_impact=False))
     lo, hi = jnp.asarray(prob.lo), jnp.asarray(prob.hi)
 
     def fitness(x):

@@ -25,7 +25,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import config, controls, kinematics, model, objectives, optimiser, report, simulate
+from . import config, controls, kinematics, lowering, model, objectives, optimiser, report, simulate
 
 
 @dataclass(frozen=True, eq=False)
@@ -86,6 +86,32 @@ def evaluate(prob: Problem, x: jax.Array, base: simulate.Params) -> tuple[jax.Ar
     return jax.vmap(one)(s, ball)
 
 
+LOWERING_MIN_PER_DEVICE = 512  # "auto": measured 0.88x at 128 members per device, 1.02x at 256, 1.29x at 512
+
+
+def lowered(sim: config.Sim, pop: int, devices: int = 0) -> bool:
+    """Whether the batched evaluation of `pop` members runs through the CPU lowering (config
+    `sim.lowering`; "auto": on CPU, with enough members per device for it to pay)."""
+    if sim.lowering != "auto":
+        return sim.lowering == "on"
+    per_device = pop / max(len(jax.devices()[: devices or None]), 1)
+    return lowering.lowering_enabled() and per_device >= LOWERING_MIN_PER_DEVICE
+
+
+def batch_evaluate(prob: Problem, pop: int, devices: int = 0) -> Callable:
+    """`evaluate` of `prob` as a function of (x, base) for `pop` members: the population sharded
+    over the host's devices where it divides evenly, through the CPU lowering where it is on.
+    Callers jit it."""
+
+    def scored(x, base):
+        s = population_sharding(x.shape[0], devices)
+        if s is not None:
+            x = jax.lax.with_sharding_constraint(x, s)
+        return evaluate(prob, x, base)
+
+    return lowering.rewrite(scored) if lowered(prob.cfg.sim, pop, devices) else scored
+
+
 summary_jit = jax.jit(simulate.summary, static_argnums=0)
 trajectory_jit = jax.jit(simulate.trajectory, static_argnums=0)
 
@@ -119,12 +145,7 @@ def make_steps(prob: Problem) -> tuple[Callable, Callable]:
     opt = prob.cfg.optimiser
     pop = int(opt.population)
     gp = ga_params(prob)
-    shard = population_sharding(pop, opt.devices)
-
-    def scored(x, base):
-        if shard is not None:
-            x = jax.lax.with_sharding_constraint(x, shard)
-        return evaluate(prob, x, base)
+    scored = batch_evaluate(prob, pop, opt.devices)
 
     @jax.jit
     def first(key, base):

@@ -4,8 +4,10 @@
 module-level pure functions of that `Setup`, which callers `jit` and `vmap` themselves (the setup
 is a static argument: hashed by identity, closed over as constants):
 
-* `summary(su, timing, params, ref)` runs one swing through a `lax.scan` and streams only what the
-  fitness and the reports need into a `Summary` (the scan's carry): the sample at impact
+* `summary(su, timing, params, ref)` runs one swing in chunks of steps (a `lax.scan` per chunk in a
+  `lax.while_loop` that ends once the swing is past impact and past the golfer reference's end, or
+  has diverged; under `vmap`, once every member is) and streams only what the fitness and the
+  reports need into a `Summary` (the carry): the sample at impact
   (interpolated between the two steps that bracket the first crossing of the ball's plane
   `x = x_ball` by the clubhead point, moving toward the target, in front of the golfer and below
   the hub), raw extremes up to impact, and flags. Penalties are not applied here (objectives.py).
@@ -165,6 +167,8 @@ class Setup:
     dt: float
     shaft_dof: np.ndarray | None
     shaft_jnt: np.ndarray | None
+    stop_at_impact: bool = True
+    chunk: int = 25  # steps between stop checks: a divisor of n_steps
 
 
 def setup(built: model.Built, cfg: config.Config) -> Setup:
@@ -182,7 +186,14 @@ def setup(built: model.Built, cfg: config.Config) -> Setup:
         dt=float(m.opt.timestep),
         shaft_dof=None if shaft_jnt is None else m.jnt_dofadr[shaft_jnt],
         shaft_jnt=shaft_jnt,
+        stop_at_impact=cfg.sim.stop_at_impact,
+        chunk=chunk_length(cfg.sim.n_steps, cfg.sim.chunk_steps),
     )
+
+
+def chunk_length(n_steps: int, most: int) -> int:
+    """The largest divisor of `n_steps` not above `most`: the chunks tile the horizon exactly."""
+    return max(k for k in range(1, min(most, n_steps) + 1) if n_steps % k == 0)
 
 
 def default_params(built: model.Built, timing: config.Timing) -> Params:
@@ -317,6 +328,11 @@ def accumulate(
     )
 
 
+def finished(c: Carry, ref: Ref) -> jax.Array:
+    """Nothing more to stream: past impact and past the reference's end, or diverged."""
+    return (c.acc.impact & (c.prev[COL["t"]] > ref.t_end)) | ~c.acc.finite
+
+
 def summary(su: Setup, timing: Timing, p: Params, ref: Ref) -> Summary:
     """One swing, streamed: `vmap` it over a population (timing and params with a leading axis)."""
     mxp = model_for(su, p)
@@ -327,9 +343,32 @@ def summary(su: Setup, timing: Timing, p: Params, ref: Ref) -> Summary:
         return Carry(d, mom, row, accumulate(c.acc, c.prev, row, q, g, ref)), None
 
     d0, mom0 = init(su, mxp)
+    c0 = Carry(d0, mom0, jnp.zeros(NS).at[COL["t"]].set(-1.0), Summary.start())
+    if not su.stop_at_impact:
+        return jax.lax.scan(body, c0, None, length=su.n_steps)[0].acc
+
+    def chunk(state: tuple[Carry, jax.Array]) -> tuple[Carry, jax.Array]:
+        c, i = state
+        return jax.lax.scan(body, c, None, length=su.chunk)[0], i + 1
+
+    def more(state: tuple[Carry, jax.Array]) -> jax.Array:
+        c, i = state
+        return (i < su.n_steps // su.chunk) & ~finished(c, ref)
+
+    return jax.lax.while_loop(more, chunk, (c0, jnp.asarray(0)))[0].acc
+
+
+def summary_of_rows(rows: jax.Array, g: GeometryParams, ref: Ref) -> Summary:
+    """The Summary of a whole trajectory's samples (n, NS), accumulated as `summary` accumulates
+    them (for the C engine's trajectories; jit it)."""
+
+    def body(c: tuple[Summary, jax.Array], row: jax.Array) -> tuple[tuple[Summary, jax.Array], None]:
+        acc, prev = c
+        q = jnp.deg2rad(row[COL["q_torso"] : COL["q_wrist"] + 1])
+        return (accumulate(acc, prev, row, q, g, ref), row), None
+
     prev0 = jnp.zeros(NS).at[COL["t"]].set(-1.0)
-    out, _ = jax.lax.scan(body, Carry(d0, mom0, prev0, Summary.start()), None, length=su.n_steps)
-    return out.acc
+    return jax.lax.scan(body, (Summary.start(), prev0), jnp.asarray(rows))[0][0]
 
 
 def trajectory(su: Setup, timing: Timing, p: Params) -> tuple[jax.Array, jax.Array, jax.Array]:

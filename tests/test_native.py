@@ -13,7 +13,8 @@ def test_population_rollout_matches_single_swing_loop(built, cfg, timing):
     x[:, 4:] = 0.3
     x = np.concatenate([x, [[1.0, 1.0], [1.2, 0.8]]], axis=1)
     genes = controls.unravel(controls.ScaledTiming, x)
-    final = native.population_rollout(built, cfg, genes, n, threads=2)
+    final, ran = native.population_rollout(built, cfg, genes, n, threads=2)
+    assert ran == n
     nq = built.mj.nq
     for i in range(2):
         rows, _, _ = native.trajectory(built, cfg, controls.unravel(controls.ScaledTiming, x[i]), n + 1)
@@ -24,7 +25,7 @@ def test_population_rollout_matches_single_swing_loop(built, cfg, timing):
     # the scales act: the same timing with other scales ends elsewhere
     a, b = x[1].copy(), x[1].copy()
     b[8:] = [1.3, 1.3]
-    other = native.population_rollout(
+    other, _ = native.population_rollout(
         built, cfg, controls.unravel(controls.ScaledTiming, np.stack([a, b])), n, 2
     )
     assert not np.allclose(other[0, 1:5], other[1, 1:5])
@@ -46,3 +47,24 @@ def test_bench_quick_json():
     assert 0.05 < res["ratio_mjx_over_native"] < 50  # both sides ran the same swings, timed
     assert set(res["ratio_by_population"]) == {"64", "256", "1024"}
     assert {r["population"] for r in res["mjx"]} == {64, 256, 1024}
+
+
+def test_population_rollout_stops_after_every_members_impact(built, cfg, timing):
+    """The stop rule of simulate.summary: the first check (every chunk) after the last impact."""
+    from swing_mjx import simulate
+
+    x = controls.ravel(timing, xp=np)
+    late = x.copy()
+    late[:4] += 0.01  # the same swing, 10 ms later
+    genes = controls.unravel(controls.Timing, np.stack([x, late]))
+    n = cfg.sim.n_steps
+    _, ran = native.population_rollout(built, cfg, genes, n, threads=2, stop_at_impact=True)
+    g = simulate.GeometryParams.from_built(built)
+    t_late = simulate.impact_from_rows(native.trajectory(built, cfg, genes_of(late), n)[0], g)[0]
+    k_cross = int(np.floor(t_late / cfg.sim.dt)) + 1  # the step whose sample first lies past the plane
+    chunk = simulate.chunk_length(n, cfg.sim.chunk_steps)
+    assert ran == -(-(k_cross + 1) // chunk) * chunk < n
+
+
+def genes_of(x):
+    return controls.unravel(controls.Timing, x)

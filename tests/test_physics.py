@@ -1,5 +1,7 @@
 """MJX against MuJoCo's C step on the same generated model; physics invariants."""
 
+import jax
+import jax.numpy as jnp
 import mujoco
 import numpy as np
 import pytest
@@ -43,6 +45,25 @@ def test_summary_matches_trajectory(both, s, built):
     assert float(s.at_impact[c["rc_x"]]) == pytest.approx(built.ball[0], abs=1e-5)
     before = rows[:k, c["toe"]]
     assert float(s.toe_max) == pytest.approx(max(before.max(), rows[k, c["toe"]]), abs=1e-6)
+
+
+def test_stopping_at_impact_streams_what_the_whole_horizon_streams(both, s, su):
+    """`summary` stops after impact (a while loop over chunks); the summary of the whole horizon's
+    samples, accumulated by the same rule, agrees on everything the fitness and reports use."""
+    full = jax.jit(simulate.summary_of_rows)(jnp.asarray(both[0]), su.geometry, simulate.Ref.none())
+    assert bool(s.impact) and bool(full.impact)
+    for f in (
+        "at_impact",
+        "toe_max",
+        "lead_min",
+        "plane_max",
+        "torque_peak",
+        "q_min",
+        "q_max",
+        "chest_gap_min",
+    ):
+        np.testing.assert_allclose(getattr(s, f), getattr(full, f), rtol=1e-5, atol=1e-5, err_msg=f)
+    assert float(s.rc_x_max) < float(full.rc_x_max)  # the whole horizon ran on past the ball
 
 
 def _energy_run(integrator: str, dt: float, seconds: float) -> np.ndarray:
