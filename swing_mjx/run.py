@@ -86,7 +86,10 @@ def evaluate(prob: Problem, x: jax.Array, base: simulate.Params) -> tuple[jax.Ar
     return jax.vmap(one)(s, ball)
 
 
-LOWERING_MIN_PER_DEVICE = 512  # "auto": measured 0.88x at 128 members per device, 1.02x at 256, 1.29x at 512
+# "auto": the whole evaluation measured 0.88x as fast with it at 128 members per device (fixed
+# scan), the GA step at 256 per device 1.02x against the old scan (1.2x against the stop rule's
+# loop without it), 1.29x at 512 per device (README "Performance")
+LOWERING_MIN_PER_DEVICE = 256
 
 
 def lowered(sim: config.Sim, pop: int, devices: int = 0) -> bool:
