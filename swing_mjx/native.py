@@ -59,11 +59,14 @@ def trajectory(
         t, q, qd = d.time, d.qpos[:4] + PAPER_OFFSET, d.qvel[:4].copy()
         tau, ctrl = law(t, q, qd)
         d.ctrl[:] = ctrl
-        mujoco.mj_step(m, d)
+        # the sample of t_k from the state at t_k: after an RK4 step the kinematics are the last
+        # stage's, not the start's (after an Euler step they are the start's: the same numbers)
+        mujoco.mj_forward(m, d)
         s = outcomes.sample(d.xpos, d.xmat, d.cvel, d.subtree_com, oc, xp=np)
         mom = momentum()
         radial = outcomes.radial_force(mom, mom_prev, m.opt.timestep, d.xmat, oc)
         mom_prev = mom
+        mujoco.mj_step(m, d)
         rows[k] = np.concatenate([[t], np.rad2deg(q), qd, tau, s, [radial]])
     return rows, qpos, qvel
 
@@ -94,7 +97,7 @@ class _Impact:
         cross = (self.x_prev < self.ball[0]) & (rc[:, 0] >= self.ball[0]) & (v[:, 0] > 0)
         cross &= (rc[:, 1] < 0) & (rc[:, 2] < self.hub_z)
         self.done |= cross | ~np.all(np.isfinite(state), axis=1)
-        self.x_prev = rc[:, 0]
+        self.x_prev = rc[:, 0].copy()  # `sens` is the rollout buffer, overwritten every step
 
 
 def population_rollout(

@@ -169,6 +169,7 @@ class Setup:
     shaft_jnt: np.ndarray | None
     stop_at_impact: bool = True
     chunk: int = 25  # steps between stop checks: a divisor of n_steps
+    sample_before: bool = False  # RK4: the step leaves the last stage's kinematics, so sample first
 
 
 def setup(built: model.Built, cfg: config.Config) -> Setup:
@@ -188,6 +189,7 @@ def setup(built: model.Built, cfg: config.Config) -> Setup:
         shaft_jnt=shaft_jnt,
         stop_at_impact=cfg.sim.stop_at_impact,
         chunk=chunk_length(cfg.sim.n_steps, cfg.sim.chunk_steps),
+        sample_before=cfg.sim.integrator == "rk4",
     )
 
 
@@ -254,10 +256,12 @@ def step(
     t, q, qd = d.time, d.qpos[:4] + PAPER_OFFSET, d.qvel[:4]
     tau = muscles.torque(t, qd, timing.onset, timing.duration, su.muscles, p.tm_scale, p.omega_scale)
     stop = muscles.wrist_stop(q[3], qd[3], *su.wrist_stop)
+    dk = mjx.com_vel(mxp, mjx.com_pos(mxp, mjx.kinematics(mxp, d))) if su.sample_before else None
     d = mjx.step(mxp, d.replace(ctrl=tau.at[3].add(stop)))
-    s = outcomes.sample(d.xpos, d.xmat, d.cvel, d.subtree_com, c)
-    mom = _momentum(su, d)
-    radial = outcomes.radial_force(mom, mom_prev, su.dt, d.xmat, c)
+    dk = d if dk is None else dk  # Euler: the step's own kinematics are those of t_k
+    s = outcomes.sample(dk.xpos, dk.xmat, dk.cvel, dk.subtree_com, c)
+    mom = _momentum(su, dk)
+    radial = outcomes.radial_force(mom, mom_prev, su.dt, dk.xmat, c)
     row = jnp.concatenate([jnp.stack([t]), jnp.rad2deg(q), qd, tau, s, jnp.stack([radial])])
     return d, mom, row, q
 

@@ -62,7 +62,9 @@ def test_stopping_at_impact_streams_what_the_whole_horizon_streams(both, s, su):
         "q_max",
         "chest_gap_min",
     ):
-        np.testing.assert_allclose(getattr(s, f), getattr(full, f), rtol=1e-5, atol=1e-5, err_msg=f)
+        # two compiled programs in float32: the radial force (a difference quotient of momentum)
+        # differs at 2e-5 relative
+        np.testing.assert_allclose(getattr(s, f), getattr(full, f), rtol=1e-4, atol=1e-4, err_msg=f)
     assert float(s.rc_x_max) < float(full.rc_x_max)  # the whole horizon ran on past the ball
 
 
