@@ -20,6 +20,7 @@ uses the plain function.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from functools import partial
 
@@ -36,19 +37,12 @@ def _dot_general(lhs, rhs, *, dimension_numbers, preferred_element_type=None, **
     rf = [i for i in range(rhs.ndim) if i not in rc and i not in rb]
     batch = [lhs.shape[i] for i in lb]
     lfs, rfs = [lhs.shape[i] for i in lf], [rhs.shape[i] for i in rf]
-    k = _prod([lhs.shape[i] for i in lc])
-    a = lhs.transpose(list(lb) + lf + list(lc)).reshape(batch + [_prod(lfs), k])
-    b = rhs.transpose(list(rb) + rf + list(rc)).reshape(batch + [_prod(rfs), k])
+    k = math.prod([lhs.shape[i] for i in lc])
+    a = lhs.transpose(list(lb) + lf + list(lc)).reshape(batch + [math.prod(lfs), k])
+    b = rhs.transpose(list(rb) + rf + list(rc)).reshape(batch + [math.prod(rfs), k])
     out = jnp.sum(a[..., :, None, :] * b[..., None, :, :], axis=-1)
     out = out.reshape(batch + lfs + rfs)
     return out.astype(preferred_element_type) if preferred_element_type is not None else out
-
-
-def _prod(xs) -> int:
-    p = 1
-    for x in xs:
-        p *= x
-    return p
 
 
 def _cholesky(a, **_):
@@ -100,7 +94,7 @@ def _triangular_solve(a, b, *, left_side, lower, transpose_a, conjugate_a, unit_
 def _small_dot(eqn: jex.JaxprEqn) -> bool:
     (lc, _), _ = eqn.params["dimension_numbers"]
     shape = eqn.invars[0].aval.shape
-    return _prod([shape[i] for i in lc]) <= MAX_CONTRACTION
+    return math.prod([shape[i] for i in lc]) <= MAX_CONTRACTION
 
 
 def _eval(jaxpr: jex.Jaxpr, consts, *args):
