@@ -1,13 +1,15 @@
-"""Command line: `swing-mjx simulate|optimise|validate|sweep|bench CONFIG ...` (also `python -m swing_mjx`).
+"""Command line: `swing-mjx simulate|optimise|validate|sweep|bench|export-model CONFIG ...`,
+`swing-mjx plot|report RUN_DIR`, `swing-mjx config --list` (also `python -m swing_mjx`).
 
-Bad input (a config key, a value, a golfer file) ends with one line on stderr naming what and
-where, exit code 2, and nothing written.
+Bad input (a config key, a value, a golfer file, a run directory in use or not writable, a
+checkpoint that does not belong to the run, a population too large for the memory) ends with one
+line on stderr naming what and where, exit code 2, and nothing written. With `--json`, stdout
+carries one strict JSON object and nothing else; progress goes to stderr.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 from pathlib import Path
@@ -34,11 +36,21 @@ def _log(s: str) -> None:
     print(s, file=sys.stderr, flush=True)
 
 
+def _version() -> str:
+    from importlib import metadata
+
+    try:
+        return metadata.version("swing-mjx")
+    except metadata.PackageNotFoundError:
+        return "unknown"
+
+
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="swing-mjx", description=__doc__.splitlines()[0])
+    ap.add_argument("--version", action="version", version=f"swing-mjx {_version()}")
     sub = ap.add_subparsers(dest="cmd", required=True)
 
-    def common(p: argparse.ArgumentParser) -> None:
+    def common(p: argparse.ArgumentParser, out: bool = True) -> None:
         p.add_argument("config", help="TOML config file")
         p.add_argument(
             "--set",
@@ -47,7 +59,9 @@ def _parser() -> argparse.ArgumentParser:
             metavar="KEY=VALUE",
             help="override a config value, e.g. --set sim.dt=0.0002 (repeatable)",
         )
-        p.add_argument("--out", type=Path, help="directory for results")
+        if out:
+            p.add_argument("--out", type=Path, help="directory for results (must be new or empty)")
+            p.add_argument("--force", action="store_true", help="replace the results already in --out")
 
     p = sub.add_parser("simulate", help="simulate one swing with the config's timings")
     common(p)
@@ -57,7 +71,11 @@ def _parser() -> argparse.ArgumentParser:
             name, help=f"{'maximise clubhead speed' if name == 'optimise' else 'fit a golfer'} with the GA"
         )
         common(p)
-        p.add_argument("--resume", action="store_true", help="continue from the checkpoint in --out")
+        p.add_argument(
+            "--resume",
+            action="store_true",
+            help="continue the checkpoint in --out (also to more generations: --set optimiser.generations=N)",
+        )
         p.add_argument("--json", action="store_true", help="print the best swing's report as JSON")
     p = sub.add_parser("sweep", help="shaft flex sweep: re-optimise per flex, and one fixed swing per flex")
     common(p)
@@ -67,45 +85,87 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     p.add_argument("--quick", action="store_true", help="a subset, under 3 minutes")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    p = sub.add_parser("export-model", help="write the config's model as a standalone MJCF file")
+    common(p, out=False)
+    p.add_argument("--out", type=Path, required=True, help="the .xml file to write (must not exist)")
+    p.add_argument("--force", action="store_true", help="replace an existing file")
+    p = sub.add_parser("plot", help="redraw the figures of a finished run directory")
+    p.add_argument("run_dir", type=Path)
+    p = sub.add_parser("report", help="print the report of a finished run directory")
+    p.add_argument("run_dir", type=Path)
+    p.add_argument("--json", action="store_true", help="print it as one JSON object")
+    p = sub.add_parser("config", help="every config key with its value (default, or CONFIG's) and unit")
+    p.add_argument("config", nargs="?", default=None, help="TOML config (default: built-in defaults)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument("--list", action="store_true", help="list the keys (the default action)")
     return ap
+
+
+def _checked(args: argparse.Namespace):
+    """The validated config of a command, and its run directory claimed (locked) where it has one."""
+    from . import config, geometry, kinematics, objectives, run, rundir
+
+    cfg = config.load(args.config, args.set)
+    geometry.derive(cfg.geometry, cfg.segments, cfg.initial.q_deg)
+    if args.cmd == "validate":
+        cfg = config.merge(cfg, {"optimiser": {"objective": "validate"}})
+    obj = objectives.get(cfg.optimiser.objective)
+    if args.cmd in ("optimise", "validate") and obj.uses_golfer:
+        kinematics.from_config(cfg.golfer)
+    if args.cmd in ("optimise", "validate"):
+        run.check_memory(cfg.optimiser.population)
+    if args.cmd == "sweep":
+        run.check_memory(64 if args.quick else cfg.sweep.population)
+    out = getattr(args, "out", None)
+    if out is None or args.cmd in ("export-model", "bench"):
+        return cfg, None
+    resume = getattr(args, "resume", False)
+    rundir.check_target(out)
+    ckpt = out / run.CHECKPOINT
+    if resume and ckpt.exists():
+        run.load_checkpoint(ckpt, cfg)  # before any compile: one line if it does not belong here
+    lock = rundir.claim(out, resume, args.force, run.CHECKPOINT if resume else None)
+    return cfg, lock
 
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     _host_devices()
     _quiet_imports()
-    from . import config, geometry, kinematics, objectives
+    from . import commands, config, geometry, kinematics, run, rundir
 
+    errors = (
+        config.ConfigError,
+        geometry.GeometryError,
+        kinematics.KinematicsError,
+        rundir.RunDirError,
+        run.CheckpointError,
+        run.ResourceError,
+    )
     try:
-        cfg = config.load(args.config, args.set)
-        geometry.derive(cfg.geometry, cfg.segments, cfg.initial.q_deg)
-        if args.cmd == "validate":
-            cfg = config.merge(cfg, {"optimiser": {"objective": "validate"}})
-        obj = objectives.get(cfg.optimiser.objective)
-        if args.cmd in ("optimise", "validate") and obj.uses_golfer:
-            kinematics.from_config(cfg.golfer)
-        out = getattr(args, "out", None)
-        if out is not None and out.exists() and not out.is_dir():
-            raise config.ConfigError(f"--out '{out}': exists and is not a directory")
-    except (config.ConfigError, geometry.GeometryError, kinematics.KinematicsError) as e:
+        if args.cmd in ("plot", "report"):
+            return commands.finished_run(args.cmd, args.run_dir, getattr(args, "json", False))
+        if args.cmd == "config":
+            print(commands.list_config(config.load(args.config, args.set)))
+            return 0
+        cfg, lock = _checked(args)  # the lock is held until main returns
+        if args.cmd == "export-model":
+            return commands.export_model(cfg, args.out, args.force)
+    except errors as e:
         print(f"swing-mjx: error: {e}", file=sys.stderr)
         return 2
-    from . import commands
-
+    argv = ["swing-mjx"] + list(sys.argv[1:] if argv is None else argv)
     if args.cmd == "simulate":
-        return commands.simulate_one(cfg, args.out, args.json)
+        return commands.simulate_one(cfg, args.out, args.json, argv)
     if args.cmd in ("optimise", "validate"):
-        return commands.optimise(cfg, args.out, args.resume, args.json)
+        return commands.optimise(cfg, args.out, args.resume, args.json, argv)
     if args.cmd == "sweep":
-        return commands.sweep(cfg, args.out, args.quick)
+        return commands.sweep(cfg, args.out, args.quick, argv)
     if args.cmd == "bench":
-        from . import bench
+        from . import bench, report
 
         res = bench.run_bench(cfg, quick=args.quick, log=_log, path=args.config, overrides=args.set)
-        if args.json:
-            print(json.dumps(res))
-        else:
-            print(bench.format_table(res))
+        print(report.to_json(res) if args.json else bench.format_table(res))
         return 0
     return 2
 

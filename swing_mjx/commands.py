@@ -11,7 +11,20 @@ import jax.numpy as jnp
 import mujoco
 import numpy as np
 
-from . import config, contributions, controls, model, native, outcomes, plots, report, run, simulate
+from . import (
+    config,
+    contributions,
+    controls,
+    export,
+    model,
+    native,
+    outcomes,
+    plots,
+    report,
+    run,
+    rundir,
+    simulate,
+)
 
 
 def _log(s: str) -> None:
@@ -64,7 +77,8 @@ _rows_summary = jax.jit(simulate.summary_of_rows)
 def write_swing(
     out: Path, prob: run.Problem, traj: tuple[np.ndarray, ...], rep: dict, name: str = ""
 ) -> list[Path]:
-    """Trajectory (.npz), figures 6-9, the strobe and the speed-source figure of one swing."""
+    """One swing's files: trajectory (.npz, .csv with units, OpenSim .mot), the model (MJCF),
+    figures 6-9, the strobe and the speed-source figure."""
     out.mkdir(parents=True, exist_ok=True)
     rows, qpos, _ = traj
     t_imp = rep["impact_time_s"]
@@ -74,31 +88,54 @@ def write_swing(
     np.savez_compressed(
         out / f"{name}trajectory.npz",
         columns=np.array(simulate.COLUMNS),
+        units=np.array(simulate.UNITS),
         samples=rows,
         qpos=qpos,
         skeleton=pts,
         ball=built.ball,
         impact_time_s=np.nan if t_imp is None else t_imp,
     )
+    export.trajectory_csv(out / f"{name}trajectory.csv", rows)
+    export.motion_file(out / f"{name}trajectory.mot", rows[:, 0], qpos)
+    (out / "model.xml").write_text(export.model_xml(prob.cfg))
+    return draw_swing(out, rows, pts, built.ball, rep, name)
+
+
+def draw_swing(
+    out: Path, rows: np.ndarray, pts: np.ndarray, ball: np.ndarray, rep: dict, name: str = ""
+) -> list[Path]:
+    t_imp = rep["impact_time_s"]
     paths = plots.swing_figures(rows, out, t_imp)
-    paths.append(plots.strobe(pts, rows[:n, 0], built.ball, out))
+    paths.append(plots.strobe(pts, rows[: len(pts), 0], ball, out))
     paths.append(plots.speed_sources(rep, out))
     return paths
 
 
-def simulate_one(cfg: config.Config, out: Path | None, as_json: bool) -> int:
+SWING_FILES = (
+    "config.toml, provenance.json, trajectory.npz/.csv/.mot, model.xml, fig6-9, strobe, speed_sources"
+)
+
+
+def _report_swing(prob: run.Problem, x: np.ndarray) -> tuple[dict, tuple[np.ndarray, ...]]:
+    sim = prob.cfg.sim
+    _log(
+        f"re-simulating the swing on MuJoCo's C engine ({sim.report_integrator}, dt {1000 * sim.report_dt:g} ms) "
+        "for the report ..."
+    )
+    return analyse(prob, x)
+
+
+def simulate_one(cfg: config.Config, out: Path | None, as_json: bool, argv: list[str] | None = None) -> int:
     prob = run.make_problem(cfg)
-    rep, traj = analyse(prob, config_member(prob))
-    if as_json:
-        print(json.dumps(rep))
-    else:
-        print(report.format_report(rep))
+    rep, traj = _report_swing(prob, config_member(prob))
+    print(report.to_json(rep) if as_json else report.format_report(rep))
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
         (out / "config.toml").write_text(config.to_toml(cfg))
+        rundir.record(out, cfg, argv)
         run.save_json(out / "summary.json", rep)
+        _log("writing the trajectory, its exports and figures ...")
         write_swing(out, prob, traj, rep)
-        _log(f"wrote {out}/: config.toml, summary.json, trajectory.npz, fig6-9, strobe and speed_sources.png")
+        _log(f"wrote {out}/: summary.json, {SWING_FILES}")
     return 0
 
 
@@ -108,37 +145,39 @@ def _polish(prob: run.Problem, best: np.ndarray) -> dict | None:
         return None
     from . import polish
 
+    _log(f"gradient polish of the GA's best ({opt.polish_steps} steps) ...")
     return polish.polish(prob, best, int(opt.polish_steps), opt.polish_lr, log=_log)
 
 
 def _save_optimum(out: Path, prob: run.Problem, res: dict, result: dict, traj, best: np.ndarray) -> None:
     run.write_history(out / "history.csv", res["history"])
     run.save_json(out / "best.json", result)
+    _log("writing the trajectory, its exports and figures ...")
     write_swing(out, prob, traj, result["report"])
-    plots.convergence(res["history"], out)
+    plots.convergence(res["history"], out, prob.objective.unit)
     if prob.golfer is not None:
-        plots.golfer_fit(prob, best, out)
-    print(f"results in {out}/: best.json, history.csv, trajectory.npz, figures (fig6-9, strobe, convergence)")
+        plots.golfer_fit(prob.golfer, traj[0], out)
+    _log(f"results in {out}/: best.json, history.csv, checkpoint.npz, convergence.png, {SWING_FILES}")
 
 
-def optimise(cfg: config.Config, out: Path | None, resume: bool, as_json: bool) -> int:
+def optimise(
+    cfg: config.Config, out: Path | None, resume: bool, as_json: bool, argv: list[str] | None = None
+) -> int:
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-        saved = out / "config.toml"
-        if resume and saved.exists() and saved.read_text() != config.to_toml(cfg):
-            _log(f"swing-mjx: error: --resume with a config that differs from {saved}")
-            return 2
-        saved.write_text(config.to_toml(cfg))
+        (out / "config.toml").write_text(config.to_toml(cfg))
+        rundir.record(out, cfg, argv)
+    _log("building the model ...")
     prob = run.make_problem(cfg)
     res = run.optimise(prob, out, resume, log=_log)
     best, fitness = res["best_x"], float(res["best_f"])
     polish = _polish(prob, best)
     if polish is not None and polish["improved"]:
         best, fitness = polish["x"], polish["fitness"]
-    rep, traj = analyse(prob, best)
+    rep, traj = _report_swing(prob, best)
     opt = cfg.optimiser
     result = {
         "objective": opt.objective,
+        "status": rep["status"],
         "variables": dict(zip(prob.names, map(float, best))),
         "fitness": fitness,
         "ga_fitness": float(res["best_f"]),
@@ -150,13 +189,81 @@ def optimise(cfg: config.Config, out: Path | None, resume: bool, as_json: bool) 
         result["polish"] = {k: v for k, v in polish.items() if k != "x"}
     if prob.golfer is not None:
         result["golfer_fit_r2"] = dict(zip(("torso", "arm", "club"), map(float, prob.golfer.r2)))
-    print(json.dumps(result) if as_json else report.format_report(rep))
+    print(report.to_json(result) if as_json else report.format_result(result), flush=True)
     if out is not None:
         _save_optimum(out, prob, res, result, traj, best)
     return 0
 
 
-def sweep(cfg: config.Config, out: Path | None, quick: bool) -> int:
+def sweep(cfg: config.Config, out: Path | None, quick: bool, argv: list[str] | None = None) -> int:
     from . import sweep as sw
 
+    if out is not None:
+        rundir.record(out, cfg, argv)
     return sw.run_sweep(cfg, out, quick, log=_log)
+
+
+def export_model(cfg: config.Config, path: Path, force: bool) -> int:
+    if path.exists() and not force:
+        raise rundir.RunDirError(f"--out '{path}': exists (--force to replace it)")
+    if path.exists() and path.is_dir():
+        raise rundir.RunDirError(f"--out '{path}': is a directory")
+    try:
+        path.write_text(export.model_xml(cfg))
+    except OSError as e:
+        raise rundir.RunDirError(f"--out '{path}': cannot write ({e.strerror})") from None
+    _log(f"wrote {path}: open it with `python -m mujoco.viewer --mjcf={path}` (keyframe 'top')")
+    return 0
+
+
+def _read_run(run_dir: Path) -> tuple[config.Config, dict, str]:
+    """A finished run directory's config, result and kind ("optimise", "simulate" or "sweep")."""
+    if not (run_dir / "config.toml").is_file():
+        raise rundir.RunDirError(f"'{run_dir}': no config.toml (not a run directory)")
+    cfg = config.load(run_dir / "config.toml")
+    for name, kind in (("best.json", "optimise"), ("summary.json", "simulate")):
+        if (run_dir / name).is_file():
+            try:
+                return cfg, json.loads((run_dir / name).read_text()), kind
+            except ValueError as e:
+                raise rundir.RunDirError(f"'{run_dir / name}': not valid JSON ({e})") from None
+    if (run_dir / "sweep.csv").is_file():
+        return cfg, {}, "sweep"
+    raise rundir.RunDirError(f"'{run_dir}': no best.json, summary.json or sweep.csv (unfinished run?)")
+
+
+def finished_run(cmd: str, run_dir: Path, as_json: bool) -> int:
+    """`plot` (redraw the figures from the saved trajectory and history) or `report`."""
+    cfg, res, kind = _read_run(run_dir)
+    if cmd == "report":
+        if kind == "sweep":
+            print((run_dir / "sweep.csv").read_text(), end="")
+        elif as_json:
+            print(report.to_json(res))
+        else:
+            print(report.format_result(res) if kind == "optimise" else report.format_report(res))
+        return 0
+    if kind == "sweep":
+        raise rundir.RunDirError(f"'{run_dir}': a sweep's figures are drawn by the sweep itself")
+    rep = res["report"] if kind == "optimise" else res
+    try:
+        z = np.load(run_dir / "trajectory.npz")
+        rows, pts, ball = z["samples"], z["skeleton"], z["ball"]
+    except (OSError, KeyError, ValueError) as e:
+        raise rundir.RunDirError(f"'{run_dir}/trajectory.npz': unreadable ({e})") from None
+    paths = draw_swing(run_dir, rows, pts, ball, rep)
+    if (run_dir / "history.csv").is_file():
+        hist = np.loadtxt(run_dir / "history.csv", delimiter=",", skiprows=1, ndmin=2)
+        unit = "-RMSE deg" if res.get("objective") == "validate" else "m/s"
+        paths.append(plots.convergence(hist, run_dir, unit))
+    if res.get("objective") == "validate" and cfg.golfer.csv:
+        from . import kinematics
+
+        paths.append(plots.golfer_fit(kinematics.from_config(cfg.golfer), rows, run_dir))
+    _log(f"drew {len(paths)} figures in {run_dir}/")
+    return 0
+
+
+def list_config(cfg: config.Config) -> str:
+    """Every key, its value and unit, as TOML (the config's own values where one was given)."""
+    return config.to_toml(cfg)

@@ -227,7 +227,7 @@ class Optimiser:
     crossover_rate: float = _f(0.9, "-", _in(0, 1))
     mutation_rate: float = _f(0.2, "-", _in(0, 1))
     mutation_decay: float = _f(2.0, "-", _nonneg)
-    seed: int = _f(0, "-")
+    seed: int = _f(0, "-", _in(0, 2**32 - 1))
     checkpoint_every: int = _f(10, "generations", lambda v: v >= 1)
     onset_bounds: tuple[float, float] = _f([0.0, 0.25], "s")
     duration_bounds: tuple[float, float] = _f([0.0, 0.40], "s")
@@ -240,6 +240,8 @@ class Optimiser:
 
 @dataclass(frozen=True)
 class Golfer:
+    # a path in a config file is relative to that file's folder (saved configs hold it absolute);
+    # from --set, relative to the working directory
     csv: str = _f("", "path")
     cutoff_hz: float = _f(12.0, "Hz", _pos)
     poly_degree: int = _f(6, "-", _in(1, 12))
@@ -352,6 +354,18 @@ def _check(cfg: Config) -> Config:
             )
     if sim.dt >= sim.horizon:
         raise ConfigError(f"config key 'sim.dt': must be below the horizon (got {sim.dt!r})")
+    opt = cfg.optimiser
+    for k in ("elite", "tournament"):
+        if getattr(opt, k) >= opt.population:
+            raise ConfigError(
+                f"config key 'optimiser.{k}': must be below optimiser.population {opt.population} "
+                f"(got {getattr(opt, k)!r})"
+            )
+        if getattr(opt, k) >= cfg.sweep.population:
+            raise ConfigError(
+                f"config key 'sweep.population': must be above optimiser.{k} {getattr(opt, k)} "
+                f"(got {cfg.sweep.population!r})"
+            )
     for b in ("onset_bounds", "duration_bounds", "tm_scale_bounds", "omega_scale_bounds"):
         lo, hi = getattr(cfg.optimiser, b)
         if not lo < hi:
@@ -404,6 +418,23 @@ def parse_set(items: list[str]) -> dict[str, dict[str, Any]]:
     return updates
 
 
+def loads(text: str, source: str = "<string>", base: Path | None = None) -> Config:
+    """A config from TOML text (`source` names it in errors; `base` is the folder relative paths
+    in it are taken from)."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"config file '{source}': not valid TOML ({e})") from None
+    flat = _flatten(data)
+    if "<top>" in flat:
+        k = next(iter(flat["<top>"]))
+        raise ConfigError(f"config key '{k}': must sit inside a [section] (got {flat['<top>'][k]!r})")
+    csv = flat.get("golfer", {}).get("csv")
+    if base is not None and isinstance(csv, str) and csv and not Path(csv).is_absolute():
+        flat["golfer"]["csv"] = str((base / csv).resolve())
+    return merge(Config(), flat)
+
+
 def load(path: str | Path | None = None, overrides: list[str] | None = None) -> Config:
     """Defaults, then the TOML file, then `--set` overrides; validated. Raises ConfigError."""
     cfg = Config()
@@ -413,18 +444,21 @@ def load(path: str | Path | None = None, overrides: list[str] | None = None) -> 
             text = p.read_text()
         except OSError as e:
             raise ConfigError(f"config file '{p}': cannot read ({e.strerror})") from None
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as e:
-            raise ConfigError(f"config file '{p}': not valid TOML ({e})") from None
-        flat = _flatten(data)
-        if "<top>" in flat:
-            k = next(iter(flat["<top>"]))
-            raise ConfigError(f"config key '{k}': must sit inside a [section] (got {flat['<top>'][k]!r})")
-        cfg = merge(cfg, flat)
+        cfg = loads(text, str(p), p.parent)
     if overrides:
         cfg = merge(cfg, parse_set(overrides))
     return _check(cfg)
+
+
+def diff(a: Config, b: Config) -> list[str]:
+    """The dotted keys whose values differ between two configs."""
+    sa, sb = sections(a), sections(b)
+    return [
+        f"{name}.{k}"
+        for name, sec in sa.items()
+        for k in keys(sec)
+        if getattr(sec, k) != getattr(sb[name], k)
+    ]
 
 
 def to_toml(cfg: Config) -> str:

@@ -21,6 +21,9 @@ from scipy.signal import butter, filtfilt
 from . import config
 
 HEADER = ("time (s)", "torso (deg)", "arm (deg)", "club (deg)")
+# a downswing turns the torso, arm and club through tens to hundreds of degrees; a file whose every
+# angle spans less than 2 pi holds radians
+RADIAN_SPAN = 2 * math.pi
 
 
 class KinematicsError(ValueError):
@@ -48,16 +51,21 @@ def read_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
         text = p.read_text()
     except OSError as e:
         raise KinematicsError(f"golfer file '{p}': cannot read ({e.strerror})") from None
-    rows = [r for r in csv.reader(text.splitlines()) if r and not r[0].lstrip().startswith("#")]
+    rows = [
+        (n, r)
+        for n, r in enumerate(csv.reader(text.splitlines()), start=1)
+        if r and not r[0].lstrip().startswith("#")
+    ]
     if not rows:
         raise KinematicsError(f"golfer file '{p}': empty")
-    head = tuple(_norm(h) for h in rows[0])
-    if head != HEADER:
+    n_head, head_row = rows[0]
+    if tuple(_norm(h) for h in head_row) != HEADER:
         raise KinematicsError(
-            f"golfer file '{p}' line 1: header must be '{', '.join(HEADER)}' (got '{', '.join(rows[0])}')"
+            f"golfer file '{p}' line {n_head}: header must be '{', '.join(HEADER)}' "
+            f"(got '{', '.join(head_row)}')"
         )
-    data = []
-    for i, r in enumerate(rows[1:], start=2):
+    data, lines = [], []
+    for i, r in rows[1:]:
         if len(r) != 4:
             raise KinematicsError(f"golfer file '{p}' line {i}: expected 4 values, got {len(r)}")
         try:
@@ -67,12 +75,20 @@ def read_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
         if not all(math.isfinite(v) for v in vals):
             raise KinematicsError(f"golfer file '{p}' line {i}: non-finite value in {r!r}")
         data.append(vals)
+        lines.append(i)
     if len(data) < 20:
         raise KinematicsError(f"golfer file '{p}': need at least 20 samples (got {len(data)})")
     a = np.asarray(data)
     if np.any(np.diff(a[:, 0]) <= 0):
-        i = int(np.argmax(np.diff(a[:, 0]) <= 0)) + 3
+        i = lines[int(np.argmax(np.diff(a[:, 0]) <= 0)) + 1]
         raise KinematicsError(f"golfer file '{p}' line {i}: time must increase")
+    span = np.ptp(a[:, 1:], axis=0)
+    if np.all(span < RADIAN_SPAN):
+        raise KinematicsError(
+            f"golfer file '{p}': every angle spans under {RADIAN_SPAN:.2f} over the file "
+            f"(torso {span[0]:.2f}, arm {span[1]:.2f}, club {span[2]:.2f}): radians under a (deg) header? "
+            "convert to degrees"
+        )
     return a[:, 0], a[:, 1:]
 
 

@@ -42,6 +42,7 @@ FIELDS = (
     "ang_club",
     "chest_gap",
 )
+FIELD_UNITS = ("m", "m", "m", "m/s", "m/s", "m/s", "m", "m", "deg", "deg", "deg", "deg", "deg", "deg", "m")
 
 
 @dataclass(frozen=True)

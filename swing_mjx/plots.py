@@ -21,62 +21,87 @@ def _upto(rows: np.ndarray, t_end: float | None) -> np.ndarray:
     return rows[rows[:, COL["t"]] <= t_end + 1e-9]
 
 
+def _impact(ax, t_impact: float | None) -> None:
+    if t_impact is not None:
+        ax.axvline(t_impact, color="r", ls="--", lw=0.8, label="impact")
+
+
 def swing_figures(rows: np.ndarray, out: Path, t_impact: float | None, title: str = "") -> list[Path]:
-    """Figures 7 (angles, clubhead velocity, torques), 8 (swing plane), 9 (shaft deflection)."""
+    """Figures 7 (angles, clubhead velocity, torques), 8 (swing plane), 9 (shaft deflection) and
+    the camera-projected angles with the radial wrist force; impact marked (red dashes)."""
     r = _upto(rows, t_impact)
+    return [
+        _fig7(r, out, t_impact, title),
+        _fig8(r, out, t_impact),
+        _fig9(r, out, t_impact),
+        _camera_angles(r, out, t_impact),
+    ]
+
+
+def _fig7(r: np.ndarray, out: Path, t_impact: float | None, title: str) -> Path:
     t = r[:, COL["t"]]
-    paths = []
     fig, axs = plt.subplots(3, 1, figsize=(7, 9), sharex=True)
     for j, lab in zip(("torso", "shoulder", "arm", "wrist"), JOINT_LABELS):
         axs[0].plot(t, r[:, COL[f"q_{j}"]], label=f"Q_{lab}")
     axs[0].set_ylabel("angle (deg)")
-    axs[0].legend(fontsize=8)
     for k, lab in (("v_x", "Gx"), ("v_y", "Gy"), ("v_z", "Gz")):
         axs[1].plot(t, r[:, COL[k]], label=lab)
     axs[1].set_ylabel("clubhead velocity (m/s)")
-    axs[1].legend(fontsize=8)
     for j, lab in zip(("torso", "shoulder", "arm", "wrist"), JOINT_LABELS):
         axs[2].plot(t, r[:, COL[f"tau_{j}"]], label=f"M_{lab}")
     axs[2].set_ylabel("muscle torque (N m)")
     axs[2].set_xlabel("time (s)")
-    axs[2].legend(fontsize=8)
     axs[0].set_title(title or "Segment angles, clubhead velocity and torques (cf. paper fig. 7)")
     for ax in axs:
+        _impact(ax, t_impact)
+        ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
-    paths.append(_save(fig, out / "fig7_angles_velocity_torques.png"))
+    return _save(fig, out / "fig7_angles_velocity_torques.png")
 
+
+def _fig8(r: np.ndarray, out: Path, t_impact: float | None) -> Path:
     fig, ax = plt.subplots(figsize=(7, 4))
-    ax.plot(t, r[:, COL["plane"]])
+    ax.plot(r[:, COL["t"]], r[:, COL["plane"]])
+    _impact(ax, t_impact)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("left-arm swing plane angle (deg, from -Gy)")
     ax.set_title("Swing plane (cf. paper fig. 8)")
     ax.grid(alpha=0.3)
-    paths.append(_save(fig, out / "fig8_swing_plane.png"))
+    return _save(fig, out / "fig8_swing_plane.png")
 
+
+def _fig9(r: np.ndarray, out: Path, t_impact: float | None) -> Path:
+    t = r[:, COL["t"]]
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.plot(t, 100 * r[:, COL["toe"]], label="toe-up (+) / toe-down (-)")
     ax.plot(t, 100 * r[:, COL["lead"]], label="lead (+) / lag (-)")
     ax.axhline(0, color="k", lw=0.5)
+    _impact(ax, t_impact)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("clubhead deflection (cm)")
     ax.set_title("Shaft deflection (cf. paper fig. 9)")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    paths.append(_save(fig, out / "fig9_shaft_deflection.png"))
+    return _save(fig, out / "fig9_shaft_deflection.png")
 
+
+def _camera_angles(r: np.ndarray, out: Path, t_impact: float | None) -> Path:
+    t = r[:, COL["t"]]
     fig, ax = plt.subplots(figsize=(7, 4))
     for k, lab in (("ang_torso", "torso"), ("ang_arm", "arm"), ("ang_club", "club")):
         ax.plot(t, np.unwrap(np.deg2rad(r[:, COL[k]])) * 180 / np.pi, label=lab)
     ax2 = ax.twinx()
-    ax2.plot(t, r[:, COL["radial"]], "k:", label="radial wrist force")
+    ax2.plot(t, r[:, COL["radial"]], "k:", label="radial wrist force (N, right axis)")
     ax2.set_ylabel("radial force at the wrist (N)")
+    _impact(ax, t_impact)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("2D angle from image right (deg)")
-    ax.set_title("Camera-projected angles and radial force (cf. paper fig. 6)")
-    ax.legend(fontsize=8, loc="upper left")
+    ax.set_title("Camera-projected angles and radial wrist force of this swing")
+    h1, l1 = ax.get_legend_handles_labels()
+    h2, l2 = ax2.get_legend_handles_labels()
+    ax.legend(h1 + h2, l1 + l2, fontsize=8, loc="upper left")
     ax.grid(alpha=0.3)
-    paths.append(_save(fig, out / "fig6_camera_angles_radial_force.png"))
-    return paths
+    return _save(fig, out / "fig6_camera_angles_radial_force.png")
 
 
 def strobe(points: np.ndarray, times: np.ndarray, ball: np.ndarray, out: Path, every: float = 0.02) -> Path:
@@ -105,8 +130,12 @@ def strobe(points: np.ndarray, times: np.ndarray, ball: np.ndarray, out: Path, e
         ax.set_xlabel("-Gy (m)" if i == 1 else "Gx (m)")
         ax.set_ylabel("Gz (m)")
         ax.grid(alpha=0.3)
-    fig.suptitle(f"Strobe every {1000 * every:.0f} ms, dark (top of backswing) to light (impact)")
-    return _save(fig, out / "strobe.png")
+    sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(times[pick[0]], times[pick[-1]]))
+    fig.colorbar(sm, ax=axs, shrink=0.8, label="time (s): top of the backswing (dark) to impact (light)")
+    fig.suptitle(f"Strobe every {1000 * every:.0f} ms")
+    fig.savefig(out / "strobe.png", dpi=90)  # colorbar axes: no tight_layout
+    plt.close(fig)
+    return out / "strobe.png"
 
 
 def speed_sources(rep: dict, out: Path) -> Path:
@@ -142,13 +171,13 @@ def speed_sources(rep: dict, out: Path) -> Path:
     return _save(fig, out / "speed_sources.png")
 
 
-def convergence(hist: np.ndarray, out: Path) -> Path:
-    """hist columns: generation, best, mean, worst (finite members)."""
+def convergence(hist: np.ndarray, out: Path, unit: str = "m/s") -> Path:
+    """hist columns: generation, best, mean, worst (finite members); `unit` the objective's."""
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.plot(hist[:, 0], hist[:, 1], label="best")
     ax.plot(hist[:, 0], hist[:, 2], label="mean")
     ax.set_xlabel("generation")
-    ax.set_ylabel("fitness")
+    ax.set_ylabel(f"fitness ({unit})")
     ax.legend()
     ax.grid(alpha=0.3)
     ax.set_title("Convergence")
@@ -192,42 +221,37 @@ def sweep_figures(table: list, cols: tuple, curves: dict, out: Path) -> list[Pat
             ax.set_xlabel("shaft frequency (cpm)")
             ax.set_ylabel(lab)
             ax.grid(alpha=0.3)
+    rigid = [r for r in table if r[ci["flex"]] == "rigid"]
+    for r in rigid:
+        for ax, key in zip(axs, ("gx", "loft_deg", "face_deg")):
+            if r[ci[key]] is not None and np.isfinite(r[ci[key]]):
+                ax.axhline(r[ci[key]], color="k", ls=":", lw=1, label="rigid club (optimised)")
     axs[0].legend(fontsize=8)
     paths.append(_save(fig, out / "sweep_vs_cpm.png"))
     return paths
 
 
-def golfer_fit(prob, x: np.ndarray, out: Path) -> Path:
-    """The model's 2D angles against the golfer's filtered data and polynomial fits (paper fig. 6)."""
-    import jax.numpy as jnp
-
-    g = prob.golfer
-    from . import run
-
-    timing, p = run.member(prob, jnp.asarray(x), prob.default_params)
-    rows, _, _ = run.trajectory_jit(prob.setup, timing, p)
+def golfer_fit(g, rows: np.ndarray, out: Path) -> Path:
+    """A swing's 2D angles (its samples, simulate.COLUMNS) against the golfer's data and fits
+    (kinematics.GolferFit), with the residual to the fits below (paper fig. 6)."""
     r = _upto(np.asarray(rows), g.t_end)
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, (ax, res) = plt.subplots(2, 1, figsize=(7, 7), sharex=True, gridspec_kw={"height_ratios": [3, 1.3]})
     for k, (key, lab) in enumerate((("ang_torso", "torso"), ("ang_arm", "arm"), ("ang_club", "club"))):
         fit = np.polyval(g.coef[k], r[:, COL["t"]])
         model = fit + (np.mod(r[:, COL[key]] - fit + 180.0, 360.0) - 180.0)
         line = ax.plot(r[:, COL["t"]], model, label=f"model {lab}")[0]
-        ax.plot(g.t, g.raw[:, k], ".", ms=2, color=line.get_color(), alpha=0.4, label=f"golfer {lab} (raw)")
-        ax.plot(
-            g.t,
-            g.angles[:, k],
-            "-",
-            color=line.get_color(),
-            lw=0.6,
-            alpha=0.6,
-            label=f"golfer {lab} (filtered)",
-        )
-        ax.plot(
-            g.t, np.polyval(g.coef[k], g.t), "--", color=line.get_color(), lw=1, label=f"fit R2={g.r2[k]:.4f}"
-        )
-    ax.set_xlabel("downswing time (s)")
+        c = line.get_color()
+        ax.plot(g.t, g.raw[:, k], ".", ms=2, color=c, alpha=0.4, label=f"golfer {lab} (raw)")
+        ax.plot(g.t, g.angles[:, k], "-", color=c, lw=0.6, alpha=0.6, label=f"golfer {lab} (filtered)")
+        ax.plot(g.t, np.polyval(g.coef[k], g.t), "--", color=c, lw=1, label=f"fit R2={g.r2[k]:.4f}")
+        res.plot(r[:, COL["t"]], model - fit, color=c, label=lab)
     ax.set_ylabel("2D angle from image right (deg)")
     ax.legend(fontsize=7, ncol=2)
     ax.grid(alpha=0.3)
     ax.set_title("Validation: model against the golfer (cf. paper fig. 6)")
+    res.axhline(0, color="k", lw=0.5)
+    res.set_xlabel("downswing time (s)")
+    res.set_ylabel("model - golfer fit (deg)")
+    res.legend(fontsize=7, ncol=3)
+    res.grid(alpha=0.3)
     return _save(fig, out / "validation_fit.png")

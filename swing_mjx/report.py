@@ -1,6 +1,16 @@
-"""One swing's outcomes as a plain dict (the JSON the CLI prints), from a streamed Summary."""
+"""One swing's outcomes as a plain dict (the JSON the CLI prints), from a streamed Summary.
+
+Every report has a `status`: "impact" (the clubhead crossed the ball's plane toward the target
+within `miss_tolerance` of the ball), "miss" (it crossed, `miss_distance_m` away), "no_impact" (it
+never crossed; `short_of_ball_m`) or "diverged" (the simulation went non-finite: a smaller
+`sim.dt`). `to_json` writes strict JSON: non-finite numbers become null.
+"""
 
 from __future__ import annotations
+
+import json
+import math
+from typing import Any
 
 import jax.numpy as jnp
 import numpy as np
@@ -8,16 +18,41 @@ import numpy as np
 from .names import JOINTS
 from .simulate import COL, Summary
 
+STATUSES = ("impact", "miss", "no_impact", "diverged")
 
-def swing_report(s: Summary, fitness: float | None = None, penalties: dict | None = None) -> dict:
+
+def status(s: Summary, ball: np.ndarray | None, miss_tolerance: float) -> dict:
+    """The swing's status and, where it applies, how far it missed or stayed short (m)."""
     at = np.asarray(s.at_impact, float)
-    hit = bool(s.impact)
+    if not bool(s.finite):
+        return {"status": "diverged"}
+    if not bool(s.impact):
+        out: dict[str, Any] = {"status": "no_impact"}
+        if ball is not None:
+            out["short_of_ball_m"] = max(float(ball[0]) - float(s.rc_x_max), 0.0)
+        return out
+    if ball is None:
+        return {"status": "impact"}
+    miss = math.hypot(at[COL["rc_y"]] - float(ball[1]), at[COL["rc_z"]] - float(ball[2]))
+    return {"status": "impact" if miss <= miss_tolerance else "miss", "miss_distance_m": miss}
+
+
+def swing_report(
+    s: Summary,
+    fitness: float | None = None,
+    penalties: dict | None = None,
+    ball: np.ndarray | None = None,
+    miss_tolerance: float = 0.03,
+) -> dict:
+    at = np.asarray(s.at_impact, float)
+    hit = bool(s.impact) and bool(s.finite)
 
     def v(k: str) -> float | None:
         return float(at[COL[k]]) if hit else None
 
     vel = [v("v_x"), v("v_y"), v("v_z")]
     out = {
+        **status(s, ball, miss_tolerance),
         "impact": hit,
         "finite": bool(s.finite),
         "impact_time_s": v("t"),
@@ -45,15 +80,47 @@ def swing_report(s: Summary, fitness: float | None = None, penalties: dict | Non
     return out
 
 
+def to_json(obj: Any, indent: int | None = None) -> str:
+    """Strict JSON (RFC 8259): NaN and infinities as null."""
+
+    def clean(x: Any) -> Any:
+        if isinstance(x, dict):
+            return {k: clean(v) for k, v in x.items()}
+        if isinstance(x, (list, tuple)):
+            return [clean(v) for v in x]
+        if isinstance(x, (np.generic, np.ndarray)):
+            return clean(x.tolist())
+        if isinstance(x, float) and not math.isfinite(x):
+            return None
+        return x
+
+    return json.dumps(clean(obj), indent=indent, allow_nan=False)
+
+
+def headline(r: dict) -> str:
+    """One line on what happened at the ball."""
+    st = r.get("status", "impact" if r["impact"] else "no_impact")
+    if st == "diverged":
+        return "diverged: the simulation went non-finite (try a smaller sim.dt)"
+    if st == "no_impact":
+        short = r.get("short_of_ball_m")
+        far = f", {short:.2f} m short of the ball" if short is not None else ""
+        return f"no impact: the clubhead never crossed the ball's plane toward the target{far}"
+    t = r["impact_time_s"]
+    if st == "miss":
+        return f"MISS: the clubhead crossed the ball's plane at {t:.3f} s, {r['miss_distance_m']:.3f} m from the ball"
+    return f"impact at {t:.3f} s"
+
+
 def format_report(r: dict) -> str:
     """A short human-readable summary."""
     if not r["impact"]:
-        return "no impact within the horizon (the clubhead never crossed the ball's plane toward the target)"
+        return headline(r)
     vx, vy, vz = r["clubhead_velocity_mps"]
     q = r["q_at_impact_deg"]
     d = r["shaft_deflection_cm"]
     lines = [
-        f"impact at {r['impact_time_s']:.3f} s",
+        headline(r),
         f"clubhead velocity  Gx {vx:6.1f}  Gy {vy:6.1f}  Gz {vz:6.1f} m/s  (speed {r['clubhead_speed_mps']:.1f})",
         "angles at impact   " + "  ".join(f"{k} {x:6.1f}" for k, x in q.items()) + " deg",
         "peak torques       " + "  ".join(f"{k} {x:5.0f}" for k, x in r["peak_torque_nm"].items()) + " N m",
@@ -74,9 +141,27 @@ def format_report(r: dict) -> str:
         lines.append(
             "generator work     " + "  ".join(f"{k} {w:.0f}" for k, w in r["generator_work_j"].items()) + " J"
         )
-    if "fitness" in r:
+    if "rmse_deg" in r:
         lines.append(
-            f"fitness {r['fitness']:.2f} m/s; penalties "
+            "RMSE to the golfer " + "  ".join(f"{k} {x:.2f}" for k, x in r["rmse_deg"].items()) + " deg"
+        )
+    if "fitness" in r:
+        unit = "-RMSE deg" if r.get("objective") == "validate" else "m/s"
+        lines.append(
+            f"fitness {r['fitness']:.2f} {unit}; penalties "
             + ", ".join(f"{k} {x:.2f}" for k, x in r.get("penalties", {}).items())
         )
     return "\n".join(lines)
+
+
+def format_result(result: dict) -> str:
+    """An optimisation's result: its best swing's report, and for a validation run the recovered
+    scales and the golfer fit's R^2."""
+    text = format_report(result["report"])
+    v = result.get("variables", {})
+    if "tm_scale" in v:
+        text += f"\nrecovered scales   Tm x{v['tm_scale']:.3f}, omega_max x{v['omega_scale']:.3f}"
+    if "golfer_fit_r2" in result:
+        r2 = result["golfer_fit_r2"]
+        text += "\ngolfer fit R^2     " + "  ".join(f"{k} {x:.4f}" for k, x in r2.items())
+    return text

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-import json
 import os
 import sys
 import time
@@ -174,22 +173,119 @@ def _write_atomic(path: Path, write: Callable[[Path], None]) -> None:
     os.replace(tmp, path)
 
 
-def _save_checkpoint(path: Path, state: optimiser.GAState, hist: list[list[float]]) -> None:
+CHECKPOINT = "checkpoint.npz"
+# XLA's buffers for one member's batched evaluation: 11.4 KB (compiled memory analysis of the
+# evaluation at P = 64 and 256 on CPU, 2026-12-16), rounded up
+BYTES_PER_MEMBER = 12_000
+
+
+class ResourceError(ValueError):
+    """A run this machine cannot hold; the message is one line with the estimate."""
+
+
+def available_memory() -> int:
+    """Bytes the evaluation can use: the accelerators' memory, or the host's available memory."""
+    dev = jax.devices()
+    stats = dev[0].memory_stats() if dev[0].platform != "cpu" else None
+    if stats and "bytes_limit" in stats:
+        return int(stats["bytes_limit"]) * len(dev)
+    try:
+        with open("/proc/meminfo") as f:
+            info = dict(line.split(":", 1) for line in f)
+        return int(info["MemAvailable"].split()[0]) * 1024
+    except (OSError, KeyError, ValueError):
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+
+
+def check_memory(pop: int, available: int | None = None) -> int:
+    """The estimated bytes for a population of `pop`; ResourceError if more than is available."""
+    need = pop * BYTES_PER_MEMBER
+    have = available_memory() if available is None else available
+    if need > have:
+        raise ResourceError(
+            f"population {pop}: needs about {need / 2**30:.1f} GiB ({BYTES_PER_MEMBER // 1000} KB a member), "
+            f"{have / 2**30:.1f} GiB available"
+        )
+    return need
+
+
+class CheckpointError(ValueError):
+    """A checkpoint that does not belong to this run or is damaged; the message is one line."""
+
+
+# keys a resumed run may change: the generation count (to extend a finished run) and how often it
+# checkpoints; every other key changes the search, so the checkpoint would not be its state
+RESUMABLE_KEYS = ("optimiser.generations", "optimiser.checkpoint_every")
+
+
+def _save_checkpoint(
+    path: Path, state: optimiser.GAState, hist: list[list[float]], cfg: config.Config
+) -> None:
     def w(tmp: Path) -> None:
         with open(tmp, "wb") as f:
             np.savez(
                 f,
                 **{k: np.asarray(v) for k, v in dataclasses.asdict(state).items()},
                 hist=np.asarray(hist, float),
+                config=np.asarray(config.to_toml(cfg)),
             )
 
     _write_atomic(path, w)
 
 
-def _load_checkpoint(path: Path) -> tuple[optimiser.GAState, list[list[float]]]:
-    z = np.load(path)
-    fields = {f.name: jnp.asarray(z[f.name]) for f in dataclasses.fields(optimiser.GAState)}
-    return optimiser.GAState(**fields), [list(r) for r in z["hist"]]
+def load_checkpoint(path: Path, cfg: config.Config) -> tuple[optimiser.GAState, list[list[float]]]:
+    """The GA state and history saved at `path`, verified against the run's config: readable,
+    every field present with the population's shape, finite members within the bounds, a finite
+    best at least the stored generation's best, at most `optimiser.generations` + 1 generations run, the
+    history one row per generation, and the config it was saved under equal to `cfg` except for
+    `RESUMABLE_KEYS`. Raises CheckpointError naming what differs."""
+    names = [f.name for f in dataclasses.fields(optimiser.GAState)] + ["hist", "config"]
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            missing = [k for k in names if k not in z.files]
+            if missing:
+                raise CheckpointError(f"checkpoint '{path}': no {', '.join(missing)} in it")
+            a = {k: z[k] for k in names}
+    except CheckpointError:
+        raise
+    except Exception as e:  # a truncated, empty or damaged file: zip, CRC or format errors
+        raise CheckpointError(f"checkpoint '{path}': unreadable ({type(e).__name__}: {e})") from None
+
+    def bad(why: str) -> CheckpointError:
+        return CheckpointError(f"checkpoint '{path}': {why}")
+
+    try:
+        saved = config.loads(str(a["config"]), f"{path}:config")
+    except config.ConfigError as e:
+        raise bad(f"its config is unreadable ({e})") from None
+    differ = [k for k in config.diff(saved, cfg) if k not in RESUMABLE_KEYS]
+    if differ:
+        raise bad(f"saved under a different config: {', '.join(differ)} differ")
+    obj = objectives.get(cfg.optimiser.objective)
+    lo, hi = controls.bounds(obj.controls, cfg.optimiser)
+    p, n = int(cfg.optimiser.population), len(lo)
+    shapes = {"pop": (p, n), "fit": (p,), "best_x": (n,), "best_f": (), "gen": ()}
+    for k, shape in shapes.items():
+        if a[k].shape != shape:
+            raise bad(f"'{k}' has shape {a[k].shape}, this run needs {shape}")
+    gen, gens = a["gen"], int(cfg.optimiser.generations)
+    if gen.dtype.kind not in "iu" or not 1 <= int(gen) <= gens + 1:
+        raise bad(f"it has run {gen} generations, outside 1..{gens + 1} (optimiser.generations {gens})")
+    tol = 1e-6 * (hi - lo)
+    for k in ("pop", "best_x"):
+        x = a[k]
+        if not np.all(np.isfinite(x)) or np.any(x < lo - tol) or np.any(x > hi + tol):
+            raise bad(f"'{k}' holds non-finite values or values outside the bounds")
+    fit, best_f = a["fit"], a["best_f"]
+    if np.any(np.isnan(fit) | (fit == np.inf)) or not np.isfinite(best_f) or best_f < fit.max():
+        raise bad(f"fitness values are non-finite or the best ({best_f}) is below a member's ({fit.max()})")
+    hist = a["hist"]
+    if hist.shape != (int(gen), len(HIST_COLS)):
+        raise bad(
+            f"history has shape {hist.shape}, {int(gen)} generations need ({int(gen)}, {len(HIST_COLS)})"
+        )
+    state = optimiser.GAState(**{k: jnp.asarray(a[k]) for k in shapes})
+    return state, [list(r) for r in hist]
 
 
 def _history_row(g: int, state: optimiser.GAState, f, pen, gx, elapsed: float) -> list[float]:
@@ -227,29 +323,37 @@ def optimise(
     base = prob.default_params if base is None else base
     first, step = step_fns or make_steps(prob)
     base_key = jax.random.PRNGKey(int(opt.seed))
-    ckpt = out / "checkpoint.npz" if out is not None else None
+    ckpt = out / CHECKPOINT if out is not None else None
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
     hist: list[list[float]] = []
     state = None
     if resume and ckpt is not None and ckpt.exists():
-        state, hist = _load_checkpoint(ckpt)
+        state, hist = load_checkpoint(ckpt, prob.cfg)
         log(f"resuming from {ckpt} at generation {int(state.gen)}")
     t0 = time.time() - (hist[-1][-1] if hist else 0.0)
-    t_start = time.time()
     g0 = int(state.gen) if state is not None else 0
+    if g0 > gens:
+        log(f"the checkpoint has run all {gens} generations: nothing left to run")
+    timed: list[float] = []  # durations of generations that compiled nothing (for time left)
     for g in range(g0, gens + 1):
         key = jax.random.fold_in(base_key, g)
+        compiles = g in (g0, 1) and step_fns is None
+        if compiles:
+            log(f"gen {g:4d}/{gens}  compiling {'the first evaluation' if g == 0 else 'the GA step'} ...")
+        t_gen = time.time()
         state, f, pen, gx = first(key, base) if g == 0 else step(key, state, base)
         row = _history_row(g, state, f, pen, gx, time.time() - t0)
+        if not (compiles or g == 0):
+            timed.append(time.time() - t_gen)
         hist.append(row)
-        left = (time.time() - t_start) / (g - g0 + 1) * (gens - g)
+        left = f"~{np.median(timed) * (gens - g):5.0f}s left" if timed else "time left after the next one"
         log(
             f"gen {g:4d}/{gens}  best {row[1]:8.3f} ({prob.objective.unit})  gen-best Gx {row[5]:6.2f}  "
-            f"mean {row[2]:9.3f}  elapsed {row[-1]:6.1f}s  ~{left:5.0f}s left"
+            f"mean {row[2]:9.3f}  elapsed {row[-1]:6.1f}s  {left}"
         )
         if ckpt is not None and (g % int(opt.checkpoint_every) == 0 or g == gens):
-            _save_checkpoint(ckpt, state, hist)
+            _save_checkpoint(ckpt, state, hist, prob.cfg)
         if stop_after is not None and g >= stop_after:
             break
     return {
@@ -278,7 +382,7 @@ def summary_report(
     """The report dict and the objective's fitness of one streamed summary."""
     f = float(objectives.score(obj, s, ball, pen))
     pens = {k: float(v) for k, v in objectives.penalties(s, ball, pen).items()}
-    r = report.swing_report(s, f, pens)
+    r = report.swing_report(s, f, pens, np.asarray(ball), pen.miss_tolerance)
     r["objective"] = obj.name
     if obj.extra is not None:
         r.update(obj.extra(s))
@@ -296,4 +400,4 @@ def evaluate_member(
 
 
 def save_json(path: Path, obj: dict) -> None:
-    _write_atomic(path, lambda tmp: tmp.write_text(json.dumps(obj, indent=2, default=float)))
+    _write_atomic(path, lambda tmp: tmp.write_text(report.to_json(obj, indent=2)))

@@ -41,6 +41,7 @@ COLUMNS = (
     + outcomes.FIELDS
     + ("radial",)
 )
+UNITS = ("s",) + ("deg",) * 4 + ("rad/s",) * 4 + ("N m",) * 4 + outcomes.FIELD_UNITS + ("N",)
 COL = {k: i for i, k in enumerate(COLUMNS)}
 NS = len(COLUMNS)
 BIG = 1e9

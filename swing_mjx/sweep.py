@@ -103,8 +103,13 @@ def _fixed_swing(prob: run.Problem, params: dict, x_fixed: np.ndarray) -> tuple[
     summ = batch(prob.setup, timing, stacked, prob.ref)
     rows, curves = [], {}
     for i, f in enumerate(flexes):
-        rep = report.swing_report(jax.tree_util.tree_map(lambda a, i=i: a[i], summ))
         _, cpm, fcpm = params[f]
+        ball = np.asarray(simulate.ball_of(prob.setup, params[f][0]))
+        rep = report.swing_report(
+            jax.tree_util.tree_map(lambda a, i=i: a[i], summ),
+            ball=ball,
+            miss_tolerance=prob.cfg.penalty.miss_tolerance,
+        )
         rows.append(_row(f, cpm, fcpm, np.asarray(params[f][0].stiffness), "fixed", np.nan, rep))
         t_i, p_i = run.member(prob, jnp.asarray(x_fixed), params[f][0])
         tr, _, _ = run.trajectory_jit(prob.setup, t_i, p_i)
@@ -119,7 +124,6 @@ def _write(out: Path, table: list, curves: dict) -> None:
         for r in table:
             w.writerow([f"{x:.5g}" if isinstance(x, float) else x for x in r])
     plots.sweep_figures(table, COLS, curves, out)
-    print(f"results in {out}/: sweep.csv, sweep_deflections.png, sweep_vs_cpm.png")
 
 
 def run_sweep(cfg: config.Config, out: Path | None, quick: bool, log: Callable[[str], None] = print) -> int:
@@ -146,4 +150,5 @@ def run_sweep(cfg: config.Config, out: Path | None, quick: bool, log: Callable[[
         log("  ".join(str(round(x, 2)) if isinstance(x, float) else str(x) for x in r))
     if out is not None:
         _write(out, table, curves)
+        log(f"results in {out}/: sweep.csv, sweep_deflections.png, sweep_vs_cpm.png, config.toml")
     return 0

@@ -68,6 +68,8 @@ def test_nan_in_file(tmp_path):
         ["validate", "configs/paper.toml", "--set", "golfer.csv='missing.csv'"],
         ["simulate", "configs/paper.toml", "--set", "geometry.shoulder_axis_azimuth_deg=30"],
         ["simulate", "configs/paper.toml", "--set", "geometry.shoulder_axis_pose=waist"],
+        ["optimise", "configs/paper.toml", "--set", "optimiser.seed=1e20"],
+        ["optimise", "configs/paper.toml", "--set", "optimiser.population=8", "--set", "optimiser.elite=8"],
     ],
 )
 def test_cli_bad_input_exit_2_nothing_written(tmp_path, capsys, args):
@@ -82,3 +84,16 @@ def test_bench_bad_set_exit_2(capsys):
     assert cli.main(["bench", "--set", "sim.dt=-1.0"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "sim.dt" in err[0]
+
+
+def test_golfer_path_is_relative_to_its_config_and_saved_absolute(tmp_path, monkeypatch):
+    from pathlib import Path
+
+    here = Path("configs/validate.toml").resolve()
+    monkeypatch.chdir(tmp_path)
+    cfg = config.load(here)
+    assert Path(cfg.golfer.csv) == here.parent / "golfer_example.csv"
+    saved = tmp_path / "elsewhere" / "config.toml"
+    saved.parent.mkdir()
+    saved.write_text(config.to_toml(cfg))
+    assert config.load(saved) == cfg

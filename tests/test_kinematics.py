@@ -43,6 +43,26 @@ def test_malformed_files(tmp_path, body, head, words):
         assert w in msg
 
 
+def test_line_numbers_count_comment_lines(tmp_path):
+    t, ang = good_rows(40)
+    rows = [f"{a}, {b}, {c}, {d}" for a, (b, c, d) in zip(t, ang)]
+    rows[29] = "0.058, 1, x, 3"  # file line 3 comments + header + 30 = 34
+    p = tmp_path / "g.csv"
+    p.write_text("# a\n# b\n# c\n" + HEAD + "\n" + "\n".join(rows) + "\n")
+    with pytest.raises(kin.KinematicsError, match="line 34: not a number"):
+        kin.read_csv(p)
+
+
+def test_radians_under_a_degree_header_are_refused(tmp_path):
+    t, ang = good_rows()
+    p = tmp_path / "g.csv"
+    kin.write_csv(p, t, np.deg2rad(ang))
+    with pytest.raises(kin.KinematicsError, match="radians"):
+        kin.read_csv(p)
+    kin.write_csv(p, t, ang)
+    assert kin.read_csv(p)[1].shape == (len(t), 3)
+
+
 def test_missing_file(tmp_path):
     with pytest.raises(kin.KinematicsError, match="cannot read"):
         kin.read_csv(tmp_path / "none.csv")

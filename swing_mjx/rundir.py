@@ -1,0 +1,147 @@
+"""Run directories: what a command may write where, and the record that makes a run repeatable.
+
+A run directory (`--out`) belongs to one run. A new run refuses a directory that already holds
+files unless `--resume` (continue its checkpoint) or `--force` (start again, replacing it); a run
+holds an exclusive lock on it while it works, so two runs never interleave their files. Every run
+directory gets `config.toml` (the whole config, rerunnable with `--config`) and `provenance.json`
+(package versions, git commit, command line, date, platform, the golfer file's hash), one entry
+per invocation, so a resumed run keeps the record of each part.
+"""
+
+from __future__ import annotations
+
+import datetime
+import fcntl
+import hashlib
+import json
+import os
+import platform
+import subprocess
+import sys
+from importlib import metadata
+from pathlib import Path
+
+from . import config
+
+LOCK = ".lock"
+PACKAGES = ("swing-mjx", "jax", "jaxlib", "mujoco", "mujoco-mjx", "numpy", "scipy", "optax", "matplotlib")
+
+
+class RunDirError(ValueError):
+    """A run directory that cannot be used as asked; the message is one line."""
+
+
+def _existing(out: Path) -> list[str]:
+    return sorted(p.name for p in out.iterdir() if p.name != LOCK)
+
+
+def check_target(out: Path) -> None:
+    """`out` can be a directory: not a file, not inside a file."""
+    if out.exists() and not out.is_dir():
+        raise RunDirError(f"--out '{out}': exists and is not a directory")
+    for parent in out.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise RunDirError(f"--out '{out}': '{parent}' is a file, not a directory")
+            break
+
+
+def claim(out: Path, resume: bool = False, force: bool = False, checkpoint: str | None = None):
+    """Create (or reopen) `out` for one run and lock it; returns the open lock file, to be kept
+    for the run's lifetime. Raises RunDirError for a file in the way, an unwritable place, a
+    non-empty directory without --resume/--force, --resume without a checkpoint, another run."""
+    check_target(out)
+    if resume and force:
+        raise RunDirError("--resume and --force: choose one")
+    if out.is_dir():
+        files = _existing(out)
+        if resume and checkpoint is not None and checkpoint not in files:
+            raise RunDirError(f"--resume: no {checkpoint} in '{out}' to resume from")
+        if files and not (resume or force):
+            shown = ", ".join(files[:4]) + (", ..." if len(files) > 4 else "")
+            raise RunDirError(
+                f"--out '{out}': not empty ({shown}); --resume to continue it, --force to replace it"
+            )
+    elif resume:
+        raise RunDirError(f"--resume: '{out}' does not exist")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        lock = open(out / LOCK, "a")
+    except OSError as e:
+        raise RunDirError(f"--out '{out}': cannot write there ({e.strerror})") from None
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        lock.close()
+        raise RunDirError(f"--out '{out}': another run is using it (locked)") from None
+    if force:
+        for name in _existing(out):
+            p = out / name
+            if p.is_file():
+                p.unlink()
+    return lock
+
+
+def _git_commit() -> str | None:
+    here = Path(__file__).resolve().parent
+    try:
+        rev = subprocess.run(
+            ["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10
+        )
+        if rev.returncode != 0:
+            return None
+        dirty = subprocess.run(
+            ["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            timeout=10,
+        )
+        return rev.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+def sha256(path: str | Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def provenance(cfg: config.Config, argv: list[str] | None = None) -> dict:
+    """What ran, where and on what: enough to repeat it or to tell two results apart."""
+    versions = {}
+    for pkg in PACKAGES:
+        try:
+            versions[pkg] = metadata.version(pkg)
+        except metadata.PackageNotFoundError:
+            versions[pkg] = None
+    import jax
+
+    rec = {
+        "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "command": list(sys.argv if argv is None else argv),
+        "cwd": os.getcwd(),
+        "git_commit": _git_commit(),
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+        "machine": platform.machine(),
+        "jax_backend": jax.default_backend(),
+        "jax_devices": len(jax.devices()),
+        "packages": versions,
+    }
+    if cfg.golfer.csv:
+        rec["golfer_file"] = {"path": cfg.golfer.csv, "sha256": sha256(cfg.golfer.csv)}
+    return rec
+
+
+def record(out: Path, cfg: config.Config, argv: list[str] | None = None) -> None:
+    """Append this invocation to `out/provenance.json`."""
+    path = out / "provenance.json"
+    runs = []
+    if path.exists():
+        try:
+            runs = json.loads(path.read_text())["runs"]
+        except (ValueError, KeyError, TypeError):
+            runs = []
+    runs.append(provenance(cfg, argv))
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps({"runs": runs}, indent=2))
+    os.replace(tmp, path)
