@@ -86,6 +86,11 @@ def _optimise_flexes(prob: run.Problem, params: dict, log: Callable[[str], None]
             f"flex {f} ({cpm:.0f} cpm, model {fcpm:.1f} cpm): optimising {opt.generations} generations x {opt.population}"
         )
         res = run.optimise(prob, None, log=lambda s: None, base=p, step_fns=steps)
+        same = [g for g, x in best.items() if np.array_equal(x, res["best_x"])]
+        if same:
+            # every flex's GA starts from the same seed (common random numbers): a short search
+            # may end on the same member
+            log(f"  the same optimum as {same[0]}: this search did not tell the shafts apart")
         best[f] = res["best_x"]
         _, rep, fit = run.evaluate_member(prob, res["best_x"], p)
         rows.append(_row(f, cpm, fcpm, np.asarray(p.stiffness), "optimised", fit, rep))

@@ -1,5 +1,7 @@
 """Speed and validation fitness and penalties on hand-made summaries (no simulation needed)."""
 
+import json
+
 import jax.numpy as jnp
 import numpy as np
 import pytest
@@ -79,3 +81,63 @@ def test_validation_fitness_is_minus_the_rmse():
     s = summary(sse=np.array([4.0, 16.0, 36.0]) * 10, n_ref=10)  # per-angle RMSE 2, 4, 6 deg
     assert float(objectives.score(objectives.VALIDATE, s, BALL, PEN)) == pytest.approx(-np.sqrt(56 / 3))
     assert objectives.VALIDATE.extra(s)["rmse_deg"] == pytest.approx({"torso": 2.0, "arm": 4.0, "club": 6.0})
+
+
+def _at(**fields):
+    at = np.zeros(NS)
+    at[COL["v_x"]] = 40.0
+    at[COL["rc_y"]], at[COL["rc_z"]] = -1.0, 0.03
+    for k, v in fields.items():
+        at[COL[k]] = v
+    return at
+
+
+@pytest.mark.parametrize(
+    "kw, status, field, value",
+    [
+        ({}, "impact", "miss_distance_m", 0.0),
+        ({"at_impact": _at(rc_y=-1.48)}, "miss", "miss_distance_m", 0.48),
+        ({"impact": False, "rc_x_max": 0.05}, "no_impact", "short_of_ball_m", 0.15),
+        ({"finite": False, "at_impact": _at(v_x=np.nan)}, "diverged", None, None),
+    ],
+)
+def test_report_status_names_what_happened_at_the_ball(kw, status, field, value):
+    from swing_mjx import report
+
+    r = report.swing_report(summary(**kw), ball=np.asarray(BALL), miss_tolerance=PEN.miss_tolerance)
+    assert r["status"] == status
+    if field is not None:
+        assert r[field] == pytest.approx(value, abs=1e-6)
+    line = report.format_report(r).splitlines()[0]
+    assert {"impact": "impact at", "miss": "MISS", "no_impact": "no impact", "diverged": "diverged"}[
+        status
+    ] in line
+    if status == "miss":
+        assert "0.480 m from the ball" in line
+    text = report.to_json(r)  # strict JSON: a diverged swing's NaN velocity is null
+    assert "NaN" not in text and json.loads(text)["status"] == status
+
+
+def test_strict_json_turns_every_non_finite_number_into_null():
+    from swing_mjx import report
+
+    text = report.to_json(
+        {"a": float("nan"), "b": [1.0, float("inf")], "c": np.float32(-np.inf), "d": np.arange(2)}
+    )
+    assert json.loads(text) == {"a": None, "b": [1.0, None], "c": None, "d": [0, 1]}
+
+
+def test_validation_result_reports_rmse_scales_and_fit():
+    from swing_mjx import report, run
+
+    s = summary(sse=jnp.asarray([4.0, 16.0, 36.0]) * 10, n_ref=10)
+    rep, f = run.summary_report(objectives.VALIDATE, PEN, s, BALL)
+    result = {
+        "report": rep,
+        "variables": {"tm_scale": 0.981, "omega_scale": 1.004},
+        "golfer_fit_r2": {"torso": 0.9991, "arm": 0.9987, "club": 0.9962},
+    }
+    text = report.format_result(result)
+    assert "RMSE to the golfer torso 2.00  arm 4.00  club 6.00 deg" in text
+    assert "Tm x0.981, omega_max x1.004" in text and "club 0.9962" in text
+    assert f == pytest.approx(-np.sqrt((4 + 16 + 36) / 3)) and "-RMSE deg" in text

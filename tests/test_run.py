@@ -41,8 +41,14 @@ def test_same_seed_same_result_and_resume_equals_uninterrupted(tiny, tmp_path):
 
 def test_optimise_cli_writes_run_directory(tmp_path, capsys):
     out = tmp_path / "run"
-    args = ["optimise", "configs/quick.toml", "--out", str(out)] + sum([["--set", s] for s in TINY], [])
+    args = ["optimise", "configs/quick.toml", "--json", "--out", str(out)] + sum(
+        [["--set", s] for s in TINY], []
+    )
     assert cli.main(args) == 0
+    cap = capsys.readouterr()
+    res = json.loads(cap.out)  # stdout is one strict JSON object and nothing else
+    assert res["status"] == res["report"]["status"] in ("impact", "miss", "no_impact", "diverged")
+    assert "compiling" in cap.err and str(out) in cap.err
     for name in (
         "config.toml",
         "history.csv",
@@ -55,14 +61,20 @@ def test_optimise_cli_writes_run_directory(tmp_path, capsys):
         "strobe.png",
         "convergence.png",
         "speed_sources.png",
+        "provenance.json",
+        "trajectory.csv",
+        "trajectory.mot",
+        "model.xml",
     ):
         assert (out / name).exists(), name
+    prov = json.loads((out / "provenance.json").read_text())["runs"]
+    assert len(prov) == 1 and prov[0]["command"][1] == "optimise" and prov[0]["packages"]["jax"]
     rows = list(csv.DictReader(open(out / "history.csv")))
     assert [int(r["generation"]) for r in rows] == [0, 1, 2, 3, 4]
     best = [float(r["best"]) for r in rows]
     assert all(b2 >= b1 for b1, b2 in zip(best, best[1:]))
     assert config.load(out / "config.toml") == config.load("configs/quick.toml", TINY)
-    res = json.loads((out / "best.json").read_text())
+    assert json.loads((out / "best.json").read_text()) == res
     assert set(res["variables"]) >= {"onset_torso", "duration_wrist"}
     rep = res["report"]
     if rep["impact"]:
@@ -71,7 +83,11 @@ def test_optimise_cli_writes_run_directory(tmp_path, capsys):
         total = np.sum([split[k] for k in split], axis=0)
         assert total == pytest.approx(rep["clubhead_velocity_mps"], abs=0.02)  # C (float64) vs MJX
     assert set(rep["generator_work_j"]) == {"torso", "shoulder", "arm", "wrist"}
-    assert str(out) in capsys.readouterr().out
+    # the finished run reports and redraws itself from its directory
+    assert cli.main(["report", str(out), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out) == res
+    (out / "convergence.png").unlink()
+    assert cli.main(["plot", str(out)]) == 0 and (out / "convergence.png").exists()
 
 
 @pytest.fixture(scope="module")
@@ -118,6 +134,66 @@ def test_simulate_cli_json_and_out(simulated):
         assert (out / name).exists(), name
     z = np.load(out / "trajectory.npz")
     assert z["samples"].shape[1] == len(z["columns"])
+    assert r["status"] == "impact" and r["miss_distance_m"] < 0.03
+
+
+def test_exports_open_in_their_readers(simulated):
+    """The trajectory CSV (units in the header), the OpenSim .mot and the MJCF of a run."""
+    import mujoco
+
+    from swing_mjx import export, model
+
+    r, out = simulated
+    z = np.load(out / "trajectory.npz")
+    head = (out / "trajectory.csv").read_text().splitlines()[0].split(",")
+    assert head[:3] == ["t (s)", "q_torso (deg)", "q_shoulder (deg)"] and "v_x (m/s)" in head
+    table = np.loadtxt(out / "trajectory.csv", delimiter=",", skiprows=1)
+    assert np.allclose(table, z["samples"], rtol=1e-7, atol=1e-9)
+    settings, names, data = export.read_motion_file(out / "trajectory.mot")
+    assert settings == {
+        "version": "1",
+        "nRows": str(len(data)),
+        "nColumns": str(len(names)),
+        "inDegrees": "yes",
+    }
+    assert names[:5] == ["time", "torso", "shoulder", "arm", "wrist"]
+    assert np.allclose(data[:, 1:5], z["samples"][:, 1:5], atol=1e-6)  # the paper's angles, deg
+    # the exported model steps as the model the simulation runs (C engine, 200 steps)
+    cfg = config.load(out / "config.toml")
+    built = model.build(cfg)
+    m = mujoco.MjModel.from_xml_path(str(out / "model.xml"))
+    assert (m.nq, m.nv, m.nu) == (built.mj.nq, built.mj.nv, built.mj.nu)
+    assert np.allclose(m.body_mass, built.mj.body_mass) and np.allclose(
+        m.jnt_stiffness, built.mj.jnt_stiffness, rtol=1e-5
+    )
+    qs = []
+    for mm in (m, built.mj):
+        d = mujoco.MjData(mm)
+        if mm is m:
+            mujoco.mj_resetDataKeyframe(mm, d, m.key("top").id)  # the top of the backswing
+            assert np.allclose(d.qpos, built.qpos_init, atol=1e-6)
+        d.qpos[:], d.qvel[:] = built.qpos_init, built.qvel_init
+        d.ctrl[:] = [50.0, 30.0, 10.0, 5.0]
+        for _ in range(200):
+            mujoco.mj_step(mm, d)
+        qs.append(d.qpos.copy())
+    assert np.allclose(qs[0], qs[1], atol=1e-4)
+
+
+def test_report_and_config_list(simulated, capsys):
+    r, out = simulated
+    assert cli.main(["report", str(out), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out) == r
+    assert cli.main(["report", str(out)]) == 0
+    assert capsys.readouterr().out.startswith("impact at")
+    assert cli.main(["config", "--list"]) == 0
+    text = capsys.readouterr().out
+    blocks = {b.split("]")[0]: b for b in text.split("\n[")}
+    for name, sec in config.sections(config.Config()).items():
+        block = blocks[name.lstrip("[")] if name in blocks else blocks["[" + name]
+        for k, f in config.keys(sec).items():
+            assert f"\n{k} = " in block and f"# {f.metadata['unit']}" in block, (name, k)
+    assert "dt = 0.0002  # s" in text and "population = 512  # -" in text
 
 
 @pytest.mark.slow
@@ -151,3 +227,151 @@ def test_simulate_json_stdout_is_one_json_object(simulated):
     )
     r = json.loads(out.stdout)
     assert r == simulated[0]
+
+
+@pytest.fixture(scope="module")
+def finished(tiny, tmp_path_factory):
+    """A finished tiny run's directory (its checkpoint after the last generation)."""
+    cfg, prob, steps = tiny
+    out = tmp_path_factory.mktemp("finished")
+    res = run.optimise(prob, out, step_fns=steps, log=lambda s: None)
+    return out / run.CHECKPOINT, res
+
+
+def _damaged(src, dst, **changes):
+    z = dict(np.load(src))
+    z.update(changes)
+    np.savez(dst, **z)
+    return dst
+
+
+@pytest.mark.parametrize(
+    "change, words",
+    [
+        ({"best_f": np.asarray(np.inf, np.float32)}, "non-finite"),
+        ({"gen": np.asarray(100, np.int32)}, "it has run 100 generations"),
+        ({"pop": np.zeros((4, 8), np.float32)}, "'pop' has shape (4, 8)"),
+        ({"hist": np.zeros((2, 7))}, "history has shape"),
+        ({"config": np.asarray("[sim]\ndt = 0.0002\n")}, "sim.dt, sim.horizon"),
+    ],
+)
+def test_checkpoint_that_does_not_belong_is_refused(tiny, finished, tmp_path, change, words):
+    cfg, _, _ = tiny
+    bad = _damaged(finished[0], tmp_path / "c.npz", **change)
+    with pytest.raises(run.CheckpointError) as e:
+        run.load_checkpoint(bad, cfg)
+    assert words in str(e.value) and "\n" not in str(e.value)
+
+
+@pytest.mark.parametrize("damage", ["truncate", "empty", "random", "flip"])
+def test_damaged_checkpoint_is_one_line(tiny, finished, tmp_path, damage):
+    cfg, _, _ = tiny
+    data = finished[0].read_bytes()
+    rng = np.random.default_rng(0)
+    if damage == "truncate":
+        data = data[: len(data) // 2]
+    elif damage == "empty":
+        data = b""
+    elif damage == "random":
+        data = rng.bytes(len(data))
+    else:
+        b = bytearray(data)
+        b[len(b) // 3] ^= 0x10
+        data = bytes(b)
+    p = tmp_path / "c.npz"
+    p.write_bytes(data)
+    with pytest.raises(run.CheckpointError, match="unreadable|shape|non-finite|config"):
+        run.load_checkpoint(p, cfg)
+
+
+def test_a_population_of_another_size_names_the_key(tiny, finished):
+    cfg, _, _ = tiny
+    with pytest.raises(run.CheckpointError, match="optimiser.population differ"):
+        run.load_checkpoint(finished[0], config.merge(cfg, {"optimiser": {"population": 16}}))
+
+
+def test_resume_extends_a_finished_run(tiny, finished, tmp_path):
+    """A finished 4-generation run resumed with 6 generations runs generations 5 and 6 only."""
+    import shutil
+
+    cfg, prob, steps = tiny
+    out = tmp_path / "run"
+    out.mkdir()
+    shutil.copy(finished[0], out / run.CHECKPOINT)
+    longer = run.make_problem(config.merge(cfg, {"optimiser": {"generations": 6}}), prob.setup)
+    lines = []
+    res = run.optimise(longer, out, resume=True, step_fns=steps, log=lines.append)
+    assert [int(g) for g in res["history"][:, 0]] == list(range(7))
+    assert np.array_equal(res["history"][:5, :6], finished[1]["history"][:, :6])
+    assert res["best_f"] >= finished[1]["best_f"]
+    assert sum(line.startswith("gen") for line in lines) == 2
+    # and a checkpoint that has run every generation resumes to its own best at once
+    again = run.optimise(longer, out, resume=True, step_fns=steps, log=lines.append)
+    assert again["best_f"] == res["best_f"] and "nothing left to run" in lines[-1]
+
+
+def _cli(args, capsys):
+    rc = cli.main(args)
+    cap = capsys.readouterr()
+    return rc, cap.out, cap.err.strip().splitlines()
+
+
+def test_run_directory_is_never_overwritten(tmp_path, capsys):
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    base = ["optimise", "configs/quick.toml", "--out", str(out)] + sum([["--set", s] for s in TINY], [])
+    rc, _, err = _cli(base, capsys)
+    assert rc == 2 and len(err) == 1 and "not empty" in err[0] and "--force" in err[0]
+    assert (out / "notes.txt").read_text() == "mine" and sorted(p.name for p in out.iterdir()) == [
+        "notes.txt"
+    ]
+    rc, _, err = _cli(base + ["--resume"], capsys)
+    assert rc == 2 and len(err) == 1 and "no checkpoint.npz" in err[0]
+    fresh = tmp_path / "fresh"
+    rc, _, err = _cli(base[:3] + [str(fresh), "--resume"] + base[4:], capsys)
+    assert rc == 2 and "does not exist" in err[0]
+
+
+def test_a_locked_run_directory_is_refused(tmp_path, capsys):
+    import fcntl
+
+    from swing_mjx import rundir
+
+    out = tmp_path / "run"
+    lock = rundir.claim(out)
+    try:
+        with open(out / rundir.LOCK) as other:
+            with pytest.raises(BlockingIOError):
+                fcntl.flock(other, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        rc, _, err = _cli(["simulate", "configs/paper.toml", "--out", str(out), "--force"], capsys)
+        assert rc == 2 and len(err) == 1 and "another run" in err[0]
+    finally:
+        lock.close()
+
+
+def test_out_inside_a_file_or_unwritable(tmp_path, capsys):
+    import os
+
+    f = tmp_path / "file"
+    f.write_text("x")
+    rc, _, err = _cli(["simulate", "configs/paper.toml", "--out", str(f / "run")], capsys)
+    assert rc == 2 and len(err) == 1 and "is a file" in err[0]
+    if os.geteuid() != 0:  # root writes anywhere
+        ro = tmp_path / "ro"
+        ro.mkdir()
+        ro.chmod(0o500)
+        rc, _, err = _cli(["simulate", "configs/paper.toml", "--out", str(ro / "run")], capsys)
+        assert rc == 2 and len(err) == 1 and "cannot write" in err[0]
+
+
+def test_population_too_large_for_memory_is_refused(capsys, tmp_path):
+    with pytest.raises(run.ResourceError, match="GiB available"):
+        run.check_memory(10**6, available=2**30)
+    assert run.check_memory(100, available=2**30) == 100 * run.BYTES_PER_MEMBER
+    out = tmp_path / "run"
+    rc, _, err = _cli(
+        ["optimise", "configs/paper.toml", "--set", "optimiser.population=10000000", "--out", str(out)],
+        capsys,
+    )
+    assert rc == 2 and len(err) == 1 and "population 10000000" in err[0] and not out.exists()
