@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 run: $(STAMP)
-	$(BIN)/swing-mjx optimise configs/paper.toml --out runs/paper
+	$(BIN)/swing-mjx optimise configs/paper.toml --out runs/paper --continue
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -61,7 +61,9 @@ def _parser() -> argparse.ArgumentParser:
         )
         if out:
             p.add_argument("--out", type=Path, help="directory for results (must be new or empty)")
-            p.add_argument("--force", action="store_true", help="replace the results already in --out")
+            p.add_argument(
+                "--force", action="store_true", help="start afresh; a previous run in --out is kept as OUT.1"
+            )
 
     p = sub.add_parser("simulate", help="simulate one swing with the config's timings")
     common(p)
@@ -75,6 +77,12 @@ def _parser() -> argparse.ArgumentParser:
             "--resume",
             action="store_true",
             help="continue the checkpoint in --out (also to more generations: --set optimiser.generations=N)",
+        )
+        p.add_argument(
+            "--continue",
+            dest="cont",
+            action="store_true",
+            help="--resume if the checkpoint in --out belongs to this config, else --force",
         )
         p.add_argument("--json", action="store_true", help="print the best swing's report as JSON")
     p = sub.add_parser("sweep", help="shaft flex sweep: re-optimise per flex, and one fixed swing per flex")
@@ -119,13 +127,29 @@ def _checked(args: argparse.Namespace):
     out = getattr(args, "out", None)
     if out is None or args.cmd in ("export-model", "bench"):
         return cfg, None
-    resume = getattr(args, "resume", False)
     rundir.check_target(out)
     ckpt = out / run.CHECKPOINT
-    if resume and ckpt.exists():
+    if getattr(args, "cont", False):
+        args.resume, args.force = _resumable(ckpt, cfg), out.is_dir()
+        args.force = args.force and not args.resume
+    if getattr(args, "resume", False) and ckpt.exists():
         run.load_checkpoint(ckpt, cfg)  # before any compile: one line if it does not belong here
+    resume = getattr(args, "resume", False)
     lock = rundir.claim(out, resume, args.force, run.CHECKPOINT if resume else None)
     return cfg, lock
+
+
+def _resumable(ckpt: Path, cfg) -> bool:
+    from . import run
+
+    if not ckpt.exists():
+        return False
+    try:
+        run.load_checkpoint(ckpt, cfg)
+        return True
+    except run.CheckpointError as e:
+        _log(f"swing-mjx: not resuming: {e}")
+        return False
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,8 +1,11 @@
 """Run directories: what a command may write where, and the record that makes a run repeatable.
 
 A run directory (`--out`) belongs to one run. A new run refuses a directory that already holds
-files unless `--resume` (continue its checkpoint) or `--force` (start again, replacing it); a run
-holds an exclusive lock on it while it works, so two runs never interleave their files. Every run
+files unless `--resume` (continue its checkpoint) or `--force` (start afresh: the old directory is
+moved to `OUT.1`, `OUT.2`, ..., never deleted); `--continue` resumes when the checkpoint belongs to
+the config and otherwise starts afresh the same way (what `make run` uses, so it can be run again
+after a config change). A run holds an exclusive lock on its directory while it works, so two runs
+never interleave their files. Every run
 directory gets `config.toml` (the whole config, rerunnable with `--config`) and `provenance.json`
 (package versions, git commit, command line, date, platform, the golfer file's hash), one entry
 per invocation, so a resumed run keeps the record of each part.
@@ -46,24 +49,7 @@ def check_target(out: Path) -> None:
             break
 
 
-def claim(out: Path, resume: bool = False, force: bool = False, checkpoint: str | None = None):
-    """Create (or reopen) `out` for one run and lock it; returns the open lock file, to be kept
-    for the run's lifetime. Raises RunDirError for a file in the way, an unwritable place, a
-    non-empty directory without --resume/--force, --resume without a checkpoint, another run."""
-    check_target(out)
-    if resume and force:
-        raise RunDirError("--resume and --force: choose one")
-    if out.is_dir():
-        files = _existing(out)
-        if resume and checkpoint is not None and checkpoint not in files:
-            raise RunDirError(f"--resume: no {checkpoint} in '{out}' to resume from")
-        if files and not (resume or force):
-            shown = ", ".join(files[:4]) + (", ..." if len(files) > 4 else "")
-            raise RunDirError(
-                f"--out '{out}': not empty ({shown}); --resume to continue it, --force to replace it"
-            )
-    elif resume:
-        raise RunDirError(f"--resume: '{out}' does not exist")
+def _lock(out: Path):
     try:
         out.mkdir(parents=True, exist_ok=True)
         lock = open(out / LOCK, "a")
@@ -74,12 +60,49 @@ def claim(out: Path, resume: bool = False, force: bool = False, checkpoint: str 
     except BlockingIOError:
         lock.close()
         raise RunDirError(f"--out '{out}': another run is using it (locked)") from None
-    if force:
-        for name in _existing(out):
-            p = out / name
-            if p.is_file():
-                p.unlink()
     return lock
+
+
+def set_aside(out: Path) -> Path:
+    """Move a previous run directory to the first free `OUT.1`, `OUT.2`, ... (nothing is deleted)."""
+    lock = _lock(out)  # not while another run works in it
+    n = 1
+    while out.with_name(f"{out.name}.{n}").exists():
+        n += 1
+    kept = out.with_name(f"{out.name}.{n}")
+    try:
+        out.rename(kept)
+    except OSError as e:
+        raise RunDirError(f"--out '{out}': cannot move it aside to '{kept}' ({e.strerror})") from None
+    finally:
+        lock.close()
+    return kept
+
+
+def claim(out: Path, resume: bool = False, force: bool = False, checkpoint: str | None = None):
+    """Create (or reopen) `out` for one run and lock it; returns the open lock file, to be kept
+    for the run's lifetime. `force`: a previous run there is moved aside (`set_aside`). Raises
+    RunDirError for a file in the way, an unwritable place, a non-empty directory without
+    --resume/--force, --resume without a checkpoint, another run."""
+    check_target(out)
+    if resume and force:
+        raise RunDirError("--resume and --force: choose one")
+    if out.is_dir():
+        files = _existing(out)
+        if resume and checkpoint is not None and checkpoint not in files:
+            raise RunDirError(f"--resume: no {checkpoint} in '{out}' to resume from")
+        if files and not (resume or force):
+            shown = ", ".join(files[:4]) + (", ..." if len(files) > 4 else "")
+            raise RunDirError(
+                f"--out '{out}': not empty ({shown}); --resume to continue it, --force to start "
+                "afresh (the old one is kept as OUT.1)"
+            )
+        if files and force:
+            kept = set_aside(out)
+            print(f"swing-mjx: the previous run in '{out}' is kept as '{kept}'", file=sys.stderr)
+    elif resume:
+        raise RunDirError(f"--resume: '{out}' does not exist")
+    return _lock(out)
 
 
 def _git_commit() -> str | None:

@@ -375,3 +375,20 @@ def test_population_too_large_for_memory_is_refused(capsys, tmp_path):
         capsys,
     )
     assert rc == 2 and len(err) == 1 and "population 10000000" in err[0] and not out.exists()
+
+
+def test_force_keeps_the_previous_run_and_continue_resumes_only_its_own(tiny, finished, tmp_path):
+    import shutil
+
+    from swing_mjx import rundir
+
+    cfg, _, _ = tiny
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    rundir.claim(out, force=True).close()
+    assert (out.with_name("run.1") / "notes.txt").read_text() == "mine" and not (out / "notes.txt").exists()
+    shutil.copy(finished[0], out / run.CHECKPOINT)
+    assert cli._resumable(out / run.CHECKPOINT, cfg)  # what --continue (make run) resumes
+    assert not cli._resumable(out / run.CHECKPOINT, config.merge(cfg, {"sim": {"dt": 0.0004}}))
+    assert not cli._resumable(tmp_path / "none.npz", cfg)
