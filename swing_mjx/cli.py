@@ -88,6 +88,8 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("sweep", help="shaft flex sweep: re-optimise per flex, and one fixed swing per flex")
     common(p)
     p.add_argument("--quick", action="store_true", help="few generations, small population")
+    for name in ("optimise", "validate", "sweep"):
+        _cluster_flags(sub.choices[name])
     p = sub.add_parser("bench", help="MJX batched evaluation against MuJoCo's C engine")
     p.add_argument("config", nargs="?", default=None, help="TOML config (default: built-in defaults)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
@@ -109,9 +111,38 @@ def _parser() -> argparse.ArgumentParser:
     return ap
 
 
+def _cluster_flags(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group("several processes or hosts (one population over all their devices)")
+    g.add_argument(
+        "--coordinator", metavar="HOST:PORT", help="process 0's address, the same in every process"
+    )
+    g.add_argument("--num-processes", type=int, metavar="N", help="how many processes take part")
+    g.add_argument("--process-id", type=int, metavar="I", help="this process, 0..N-1 (0 writes the results)")
+    g.add_argument(
+        "--distributed",
+        action="store_true",
+        help="take the settings from the cluster's environment (SLURM, Open MPI, JAX_COORDINATOR_ADDRESS)",
+    )
+
+
+def _join_cluster(args: argparse.Namespace) -> None:
+    from . import distributed
+
+    c = distributed.from_args(
+        getattr(args, "coordinator", None),
+        getattr(args, "num_processes", None),
+        getattr(args, "process_id", None),
+        getattr(args, "distributed", False),
+    )
+    if c is not None:
+        distributed.initialize(c)
+
+
 def _checked(args: argparse.Namespace):
     """The validated config of a command, and its run directory claimed (locked) where it has one."""
-    from . import config, geometry, kinematics, objectives, run, rundir
+    import jax
+
+    from . import config, distributed, geometry, kinematics, objectives, run, rundir
 
     cfg = config.load(args.config, args.set)
     geometry.derive(cfg.geometry, cfg.segments, cfg.initial.q_deg)
@@ -120,10 +151,17 @@ def _checked(args: argparse.Namespace):
     obj = objectives.get(cfg.optimiser.objective)
     if args.cmd in ("optimise", "validate") and obj.uses_golfer:
         kinematics.from_config(cfg.golfer)
-    if args.cmd in ("optimise", "validate"):
-        run.check_memory(cfg.optimiser.population)
-    if args.cmd == "sweep":
-        run.check_memory(64 if args.quick else cfg.sweep.population)
+    if args.cmd in ("optimise", "validate", "sweep"):
+        pop = (
+            cfg.optimiser.population if args.cmd != "sweep" else (64 if args.quick else cfg.sweep.population)
+        )
+        run.check_memory(pop)
+        n = len(jax.devices())
+        if jax.process_count() > 1 and pop % n:
+            raise config.ConfigError(
+                f"config key '{'sweep' if args.cmd == 'sweep' else 'optimiser'}.population': a distributed "
+                f"run shards it over its {n} devices, so it must be a multiple of {n} (got {pop})"
+            )
     out = getattr(args, "out", None)
     if out is None or args.cmd in ("export-model", "bench"):
         return cfg, None
@@ -135,6 +173,8 @@ def _checked(args: argparse.Namespace):
     if getattr(args, "resume", False) and ckpt.exists():
         run.load_checkpoint(ckpt, cfg)  # before any compile: one line if it does not belong here
     resume = getattr(args, "resume", False)
+    if not distributed.writer():  # only process 0 writes the run directory
+        return cfg, None
     lock = rundir.claim(out, resume, args.force, run.CHECKPOINT if resume else None)
     return cfg, lock
 
@@ -156,7 +196,7 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     _host_devices()
     _quiet_imports()
-    from . import commands, config, geometry, kinematics, run, rundir
+    from . import commands, config, distributed, geometry, kinematics, run, rundir
 
     errors = (
         config.ConfigError,
@@ -165,6 +205,7 @@ def main(argv: list[str] | None = None) -> int:
         rundir.RunDirError,
         run.CheckpointError,
         run.ResourceError,
+        distributed.DistributedError,
     )
     try:
         if args.cmd in ("plot", "report"):
@@ -172,11 +213,20 @@ def main(argv: list[str] | None = None) -> int:
         if args.cmd == "config":
             print(commands.list_config(config.load(args.config, args.set)))
             return 0
+        _join_cluster(args)
+    except errors as e:
+        print(f"swing-mjx: error: {e}", file=sys.stderr)
+        return 2
+    error = None
+    try:
         cfg, lock = _checked(args)  # the lock is held until main returns
         if args.cmd == "export-model":
             return commands.export_model(cfg, args.out, args.force)
     except errors as e:
-        print(f"swing-mjx: error: {e}", file=sys.stderr)
+        error = e
+    if not distributed.agree(error is None):  # every process stops if one of them cannot go on
+        why = error if error is not None else "another process stopped on bad input"
+        print(f"swing-mjx: error: {why}", file=sys.stderr)
         return 2
     argv = ["swing-mjx"] + list(sys.argv[1:] if argv is None else argv)
     if args.cmd == "simulate":

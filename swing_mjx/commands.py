@@ -15,6 +15,7 @@ from . import (
     config,
     contributions,
     controls,
+    distributed,
     export,
     model,
     native,
@@ -83,6 +84,7 @@ def write_swing(
     rows, qpos, _ = traj
     t_imp = rep["impact_time_s"]
     n = len(rows) if t_imp is None else int(np.searchsorted(rows[:, 0], t_imp)) + 1
+    n = min(n, int(np.argmin(np.isfinite(rows).all(axis=1))) or n)  # a diverged swing: up to it
     built = prob.setup.built
     pts = skeleton_points(built, qpos[:n])
     np.savez_compressed(
@@ -163,12 +165,15 @@ def _save_optimum(out: Path, prob: run.Problem, res: dict, result: dict, traj, b
 def optimise(
     cfg: config.Config, out: Path | None, resume: bool, as_json: bool, argv: list[str] | None = None
 ) -> int:
-    if out is not None:
+    writer = distributed.writer()
+    if out is not None and writer:
         (out / "config.toml").write_text(config.to_toml(cfg))
         rundir.record(out, cfg, argv)
     _log("building the model ...")
     prob = run.make_problem(cfg)
-    res = run.optimise(prob, out, resume, log=_log)
+    res = run.optimise(prob, out, resume, log=_log if writer else lambda s: None, write=writer)
+    if not writer:  # process 0 reports and writes
+        return 0
     best, fitness = res["best_x"], float(res["best_f"])
     polish = _polish(prob, best)
     if polish is not None and polish["improved"]:
@@ -198,7 +203,7 @@ def optimise(
 def sweep(cfg: config.Config, out: Path | None, quick: bool, argv: list[str] | None = None) -> int:
     from . import sweep as sw
 
-    if out is not None:
+    if out is not None and distributed.writer():
         rundir.record(out, cfg, argv)
     return sw.run_sweep(cfg, out, quick, log=_log)
 

@@ -68,7 +68,19 @@ def trajectory(
         mom_prev = mom
         mujoco.mj_step(m, d)
         rows[k] = np.concatenate([[t], np.rad2deg(q), qd, tau, s, [radial]])
+        if any(d.warning[w].number for w in _UNSTABLE):
+            # MuJoCo resets an unstable simulation to the model's reference pose and goes on: the
+            # swing diverged here, so the rest is NaN (a report says "diverged")
+            rows[k:], qpos[k:], qvel[k:] = np.nan, np.nan, np.nan
+            break
     return rows, qpos, qvel
+
+
+_UNSTABLE = (
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQACC,
+)
 
 
 def sensed_model(built: model.Built, cfg: config.Config) -> mujoco.MjModel:

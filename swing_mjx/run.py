@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import functools
 import os
 import sys
 import time
@@ -133,8 +134,8 @@ def ga_params(prob: Problem) -> optimiser.GAParams:
 
 
 def population_sharding(pop: int, devices: int = 0):
-    """Shard the population over the host's devices (one per core; the first `devices` if > 0)
-    when it divides evenly."""
+    """Shard the population over the devices (one per core of every process of a distributed run;
+    the first `devices` if > 0) when it divides evenly."""
     devs = jax.devices()[: devices or None]
     if len(devs) < 2 or pop % len(devs):
         return None
@@ -148,14 +149,17 @@ def make_steps(prob: Problem) -> tuple[Callable, Callable]:
     pop = int(opt.population)
     gp = ga_params(prob)
     scored = batch_evaluate(prob, pop, opt.devices)
+    sh = population_sharding(pop, opt.devices)
+    # results replicated to every device: every process (distributed.py) holds the whole GA state
+    rep = None if sh is None else jax.sharding.NamedSharding(sh.mesh, jax.sharding.PartitionSpec())
 
-    @jax.jit
+    @functools.partial(jax.jit, out_shardings=rep)
     def first(key, base):
         st = optimiser.init(key, gp, pop)
         f, pen, gx = scored(st.pop, base)
         return optimiser.tell(st, st.pop, f), f, pen, gx
 
-    @jax.jit
+    @functools.partial(jax.jit, out_shardings=rep)
     def step(key, st, base):
         x = optimiser.ask(key, st, gp)
         f, pen, gx = scored(x, base)
@@ -185,7 +189,7 @@ class ResourceError(ValueError):
 
 def available_memory() -> int:
     """Bytes the evaluation can use: the accelerators' memory, or the host's available memory."""
-    dev = jax.devices()
+    dev = jax.local_devices()
     stats = dev[0].memory_stats() if dev[0].platform != "cpu" else None
     if stats and "bytes_limit" in stats:
         return int(stats["bytes_limit"]) * len(dev)
@@ -199,7 +203,7 @@ def available_memory() -> int:
 
 def check_memory(pop: int, available: int | None = None) -> int:
     """The estimated bytes for a population of `pop`; ResourceError if more than is available."""
-    need = pop * BYTES_PER_MEMBER
+    need = pop * BYTES_PER_MEMBER // jax.process_count()  # each process holds its shard
     have = available_memory() if available is None else available
     if need > have:
         raise ResourceError(
@@ -311,10 +315,12 @@ def optimise(
     stop_after: int | None = None,
     base: simulate.Params | None = None,
     step_fns: tuple | None = None,
+    write: bool = True,
 ) -> dict:
     """Run the GA; returns {'best_x', 'best_f', 'history', 'names', 'state'}.
 
-    Checkpoints go under `out`. `base` sets the shaft (traced: a new shaft does not recompile);
+    Checkpoints go under `out` (resume reads them; `write=False`: read, never written, as in every
+    process of a distributed run but the first). `base` sets the shaft (traced: a new shaft does not recompile);
     `step_fns` reuses the compiled functions of an earlier call (`make_steps`).
     """
     log = log or (lambda s: print(s, file=sys.stderr, flush=True))
@@ -324,7 +330,7 @@ def optimise(
     first, step = step_fns or make_steps(prob)
     base_key = jax.random.PRNGKey(int(opt.seed))
     ckpt = out / CHECKPOINT if out is not None else None
-    if out is not None:
+    if out is not None and write:
         out.mkdir(parents=True, exist_ok=True)
     hist: list[list[float]] = []
     state = None
@@ -352,7 +358,7 @@ def optimise(
             f"gen {g:4d}/{gens}  best {row[1]:8.3f} ({prob.objective.unit})  gen-best Gx {row[5]:6.2f}  "
             f"mean {row[2]:9.3f}  elapsed {row[-1]:6.1f}s  {left}"
         )
-        if ckpt is not None and (g % int(opt.checkpoint_every) == 0 or g == gens):
+        if ckpt is not None and write and (g % int(opt.checkpoint_every) == 0 or g == gens):
             _save_checkpoint(ckpt, state, hist, prob.cfg)
         if stop_after is not None and g >= stop_after:
             break

@@ -17,7 +17,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import config, controls, plots, report, run, shaft, simulate
+from . import config, controls, distributed, plots, report, run, shaft, simulate
 
 
 def flex_params(cfg: config.Config, flex: str, base: simulate.Params) -> tuple[simulate.Params, float, float]:
@@ -135,6 +135,9 @@ def run_sweep(cfg: config.Config, out: Path | None, quick: bool, log: Callable[[
     sw = cfg.sweep
     gens, pop = (5, 64) if quick else (sw.generations, sw.population)
     cfg = config.merge(cfg, {"optimiser": {"generations": gens, "population": pop, "objective": "speed"}})
+    writer = distributed.writer()  # every process searches, process 0 reports and writes
+    if not writer:
+        log, out = (lambda s: None), None
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         (out / "config.toml").write_text(config.to_toml(cfg))
@@ -147,6 +150,8 @@ def run_sweep(cfg: config.Config, out: Path | None, quick: bool, log: Callable[[
         res = run.optimise(rprob, None, log=lambda s: None)
         _, rep, fit = run.evaluate_member(rprob, res["best_x"])
         rows.append(_row("rigid", np.inf, np.inf, None, "optimised", fit, rep))
+    if not writer:
+        return 0
     # the fixed swing: the R shaft's optimum, else the config's timing
     x_fixed = best.get("R", controls.ravel(controls.from_config(prob.objective.controls, cfg.timing), xp=np))
     fixed_rows, curves = _fixed_swing(prob, params, np.asarray(x_fixed))
