@@ -144,7 +144,9 @@ def population_sharding(pop: int, devices: int = 0):
 
 
 def make_steps(prob: Problem) -> tuple[Callable, Callable]:
-    """The GA's first evaluation and its generation step, each one jit-compiled function."""
+    """The GA's first evaluation and its generation step: `first(key, base)`, `step(key, state,
+    base)`. Both end in the same jit-compiled evaluate-and-tell (the simulation compiles once);
+    drawing the first population and asking for the next are small functions of their own."""
     opt = prob.cfg.optimiser
     pop = int(opt.population)
     gp = ga_params(prob)
@@ -154,16 +156,19 @@ def make_steps(prob: Problem) -> tuple[Callable, Callable]:
     rep = None if sh is None else jax.sharding.NamedSharding(sh.mesh, jax.sharding.PartitionSpec())
 
     @functools.partial(jax.jit, out_shardings=rep)
-    def first(key, base):
-        st = optimiser.init(key, gp, pop)
-        f, pen, gx = scored(st.pop, base)
-        return optimiser.tell(st, st.pop, f), f, pen, gx
-
-    @functools.partial(jax.jit, out_shardings=rep)
-    def step(key, st, base):
-        x = optimiser.ask(key, st, gp)
+    def evaluate_tell(st, x, base):
         f, pen, gx = scored(x, base)
         return optimiser.tell(st, x, f), f, pen, gx
+
+    init = jax.jit(lambda key: optimiser.init(key, gp, pop), out_shardings=rep)
+    ask = jax.jit(lambda key, st: optimiser.ask(key, st, gp), out_shardings=rep)
+
+    def first(key, base):
+        st = init(key)
+        return evaluate_tell(st, st.pop, base)
+
+    def step(key, st, base):
+        return evaluate_tell(st, ask(key, st), base)
 
     return first, step
 
@@ -344,13 +349,13 @@ def optimise(
     timed: list[float] = []  # durations of generations that compiled nothing (for time left)
     for g in range(g0, gens + 1):
         key = jax.random.fold_in(base_key, g)
-        compiles = g in (g0, 1) and step_fns is None
+        compiles = g == g0 and step_fns is None
         if compiles:
-            log(f"gen {g:4d}/{gens}  compiling {'the first evaluation' if g == 0 else 'the GA step'} ...")
+            log(f"gen {g:4d}/{gens}  compiling the evaluation (once a run) ...")
         t_gen = time.time()
         state, f, pen, gx = first(key, base) if g == 0 else step(key, state, base)
         row = _history_row(g, state, f, pen, gx, time.time() - t0)
-        if not (compiles or g == 0):
+        if not compiles:
             timed.append(time.time() - t_gen)
         hist.append(row)
         left = f"~{np.median(timed) * (gens - g):5.0f}s left" if timed else "time left after the next one"

@@ -179,7 +179,7 @@ def setup(built: model.Built, cfg: config.Config) -> Setup:
     pas = cfg.passive
     return Setup(
         built=built,
-        mx=mjx.put_model(m),
+        mx=mjx.put_model(m, device=jax.local_devices()[0]),  # addressable in every process
         consts=outcomes.consts_from(built),
         geometry=GeometryParams.from_built(built),
         muscles=muscles.MuscleParams.from_config(cfg.muscles),

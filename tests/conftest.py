@@ -39,3 +39,32 @@ def params(built, cfg):
 def timing(cfg):
     """The config's own onsets and durations."""
     return controls.from_config(controls.Timing, cfg.timing)
+
+
+# the tiny optimisation the CLI tests run (quick.toml reduced to seconds a generation)
+TINY = [
+    "sim.horizon=0.3",
+    "sim.dt=0.0005",
+    "optimiser.population=8",
+    "optimiser.generations=4",
+    "optimiser.checkpoint_every=2",
+]
+
+
+@pytest.fixture(scope="session")
+def tiny_cli_run(tmp_path_factory):
+    """`swing-mjx optimise configs/quick.toml --json --out DIR` with TINY, in this process (two
+    host devices), once: (exit code, DIR, stdout, stderr)."""
+    import contextlib
+    import io
+
+    from swing_mjx import cli
+
+    out = tmp_path_factory.mktemp("cli") / "run"
+    so, se = io.StringIO(), io.StringIO()
+    args = ["optimise", "configs/quick.toml", "--json", "--out", str(out)] + sum(
+        [["--set", s] for s in TINY], []
+    )
+    with contextlib.redirect_stdout(so), contextlib.redirect_stderr(se):
+        rc = cli.main(args)
+    return rc, out, so.getvalue(), se.getvalue()

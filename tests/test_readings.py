@@ -16,6 +16,7 @@ OTHER = {
 }
 
 
+@pytest.mark.slow  # two whole-horizon compiles (~2.5 min on 2 cores): make test-all
 def test_a_traced_reading_runs_as_its_own_model(cfg, built, su, params, timing):
     """One compiled simulation, another reading's frames and axes passed in as values, gives what
     that reading's own model gives."""

@@ -5,16 +5,9 @@ import json
 
 import numpy as np
 import pytest
+from conftest import TINY
 
 from swing_mjx import cli, config, run
-
-TINY = [
-    "sim.horizon=0.3",
-    "sim.dt=0.0005",
-    "optimiser.population=8",
-    "optimiser.generations=4",
-    "optimiser.checkpoint_every=2",
-]
 
 
 @pytest.fixture(scope="module")
@@ -39,16 +32,12 @@ def test_same_seed_same_result_and_resume_equals_uninterrupted(tiny, tmp_path):
     assert np.all(np.diff(best) >= 0)
 
 
-def test_optimise_cli_writes_run_directory(tmp_path, capsys):
-    out = tmp_path / "run"
-    args = ["optimise", "configs/quick.toml", "--json", "--out", str(out)] + sum(
-        [["--set", s] for s in TINY], []
-    )
-    assert cli.main(args) == 0
-    cap = capsys.readouterr()
-    res = json.loads(cap.out)  # stdout is one strict JSON object and nothing else
+def test_optimise_cli_writes_run_directory(tiny_cli_run, capsys):
+    rc, out, stdout, stderr = tiny_cli_run
+    assert rc == 0
+    res = json.loads(stdout)  # stdout is one strict JSON object and nothing else
     assert res["status"] == res["report"]["status"] in ("impact", "miss", "no_impact", "diverged")
-    assert "compiling" in cap.err and str(out) in cap.err
+    assert "compiling" in stderr and str(out) in stderr
     for name in (
         "config.toml",
         "history.csv",

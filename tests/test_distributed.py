@@ -1,0 +1,71 @@
+"""One GA population over two local processes (jax.distributed, gloo collectives on CPU): the same
+seed gives the same run as one process with the same number of devices, and only process 0 writes."""
+
+import json
+import os
+import socket
+import subprocess
+import sys
+
+import pytest
+from conftest import TINY
+
+from swing_mjx import cli, distributed, report
+
+SETS = sum([["--set", s] for s in TINY], [])
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_two_processes_give_the_one_process_result(tiny_cli_run, tmp_path):
+    rc, one, _, _ = tiny_cli_run  # one process with two host devices (conftest)
+    assert rc == 0
+    # two processes with one device each: the same two shards of the population
+    two = tmp_path / "two"
+    env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=1")
+    port = _free_port()
+    cmd = [sys.executable, "-m", "swing_mjx", "optimise", "configs/quick.toml", "--out", str(two)] + SETS
+    procs = [
+        subprocess.Popen(
+            cmd + ["--coordinator", f"127.0.0.1:{port}", "--num-processes", "2", "--process-id", str(i)],
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for i in range(2)
+    ]
+    outs = [p.communicate(timeout=900) for p in procs]
+    for p, (_, err) in zip(procs, outs):
+        assert p.returncode == 0, err[-2000:]
+    a, b = (json.loads((d / "best.json").read_text()) for d in (one, two))
+    assert outs[0][0].splitlines()[0] == report.headline(b["report"])  # process 0 reports
+    assert outs[1][0] == "" and "gen " not in outs[1][1]  # process 1 is quiet
+    assert a["variables"] == b["variables"] and a["fitness"] == b["fitness"]
+    assert a["report"] == b["report"]
+    hist = [[r.split(",")[:6] for r in (d / "history.csv").read_text().splitlines()] for d in (one, two)]
+    assert hist[0] == hist[1] and len(hist[0]) == 6  # header + generations 0..4, elapsed aside
+    prov = json.loads((two / "provenance.json").read_text())["runs"]
+    assert len(prov) == 1 and prov[0]["jax_devices"] == 2  # one record, by process 0, of 2 global devices
+
+
+@pytest.mark.parametrize(
+    "flags, words",
+    [
+        (["--coordinator", "127.0.0.1:1234"], "go together"),
+        (["--coordinator", "nohost", "--num-processes", "2", "--process-id", "0"], "HOST:PORT"),
+        (["--coordinator", "h:1", "--num-processes", "2", "--process-id", "2"], "0..1"),
+    ],
+)
+def test_bad_cluster_settings_are_one_line(flags, words, capsys):
+    assert cli.main(["optimise", "configs/quick.toml"] + flags) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and words in err[0]
+
+
+def test_single_process_agrees_with_itself():
+    assert distributed.agree(True) and not distributed.agree(False) and distributed.writer()
