@@ -45,34 +45,35 @@ def _version() -> str:
         return "unknown"
 
 
+def _common(p: argparse.ArgumentParser, out: bool = True) -> None:
+    p.add_argument("config", help="TOML config file")
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a config value, e.g. --set sim.dt=0.0002 (repeatable)",
+    )
+    if out:
+        p.add_argument("--out", type=Path, help="directory for results (must be new or empty)")
+        p.add_argument(
+            "--force", action="store_true", help="start afresh; a previous run in --out is kept as OUT.1"
+        )
+
+
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="swing-mjx", description=__doc__.splitlines()[0])
     ap.add_argument("--version", action="version", version=f"swing-mjx {_version()}")
     sub = ap.add_subparsers(dest="cmd", required=True)
 
-    def common(p: argparse.ArgumentParser, out: bool = True) -> None:
-        p.add_argument("config", help="TOML config file")
-        p.add_argument(
-            "--set",
-            action="append",
-            default=[],
-            metavar="KEY=VALUE",
-            help="override a config value, e.g. --set sim.dt=0.0002 (repeatable)",
-        )
-        if out:
-            p.add_argument("--out", type=Path, help="directory for results (must be new or empty)")
-            p.add_argument(
-                "--force", action="store_true", help="start afresh; a previous run in --out is kept as OUT.1"
-            )
-
     p = sub.add_parser("simulate", help="simulate one swing with the config's timings")
-    common(p)
+    _common(p)
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     for name in ("optimise", "validate"):
         p = sub.add_parser(
             name, help=f"{'maximise clubhead speed' if name == 'optimise' else 'fit a golfer'} with the GA"
         )
-        common(p)
+        _common(p)
         p.add_argument(
             "--resume",
             action="store_true",
@@ -86,17 +87,23 @@ def _parser() -> argparse.ArgumentParser:
         )
         p.add_argument("--json", action="store_true", help="print the best swing's report as JSON")
     p = sub.add_parser("sweep", help="shaft flex sweep: re-optimise per flex, and one fixed swing per flex")
-    common(p)
+    _common(p)
     p.add_argument("--quick", action="store_true", help="few generations, small population")
     for name in ("optimise", "validate", "sweep"):
         _cluster_flags(sub.choices[name])
+    _other_commands(sub)
+    return ap
+
+
+def _other_commands(sub) -> None:
+    """The benchmark, the exports and the commands on finished runs and on the config."""
     p = sub.add_parser("bench", help="MJX batched evaluation against MuJoCo's C engine")
     p.add_argument("config", nargs="?", default=None, help="TOML config (default: built-in defaults)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     p.add_argument("--quick", action="store_true", help="a subset, under 3 minutes")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     p = sub.add_parser("export-model", help="write the config's model as a standalone MJCF file")
-    common(p, out=False)
+    _common(p, out=False)
     p.add_argument("--out", type=Path, required=True, help="the .xml file to write (must not exist)")
     p.add_argument("--force", action="store_true", help="replace an existing file")
     p = sub.add_parser("plot", help="redraw the figures of a finished run directory")
@@ -108,7 +115,6 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("config", nargs="?", default=None, help="TOML config (default: built-in defaults)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     p.add_argument("--list", action="store_true", help="list the keys (the default action)")
-    return ap
 
 
 def _cluster_flags(p: argparse.ArgumentParser) -> None:

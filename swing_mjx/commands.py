@@ -50,11 +50,14 @@ def skeleton_points(built, qpos: np.ndarray) -> np.ndarray:
     return pts
 
 
-def analyse(prob: run.Problem, x: np.ndarray) -> tuple[dict, tuple[np.ndarray, ...]]:
+def analyse(
+    prob: run.Problem, x: np.ndarray, search_f: float | None = None
+) -> tuple[dict, tuple[np.ndarray, ...]]:
     """One member's report, with where its clubhead speed came from, and its full trajectory: the
     swing re-simulated on the C engine at the report's accuracy (`sim.report_integrator`,
-    `sim.report_dt`); the search's own (MJX) fitness of it beside."""
-    _, _, search_f = run.evaluate_member(prob, x)
+    `sim.report_dt`); the search's own (MJX) fitness of it beside (`search_f`, else evaluated)."""
+    if search_f is None:
+        _, _, search_f = run.evaluate_member(prob, x)
     sim = prob.cfg.sim
     rcfg = config.merge(prob.cfg, {"sim": {"integrator": sim.report_integrator, "dt": sim.report_dt}})
     rb = model.build(rcfg)
@@ -118,13 +121,15 @@ SWING_FILES = (
 )
 
 
-def _report_swing(prob: run.Problem, x: np.ndarray) -> tuple[dict, tuple[np.ndarray, ...]]:
+def _report_swing(
+    prob: run.Problem, x: np.ndarray, search_f: float | None = None
+) -> tuple[dict, tuple[np.ndarray, ...]]:
     sim = prob.cfg.sim
     _log(
         f"re-simulating the swing on MuJoCo's C engine ({sim.report_integrator}, dt {1000 * sim.report_dt:g} ms) "
         "for the report ..."
     )
-    return analyse(prob, x)
+    return analyse(prob, x, search_f)
 
 
 def simulate_one(cfg: config.Config, out: Path | None, as_json: bool, argv: list[str] | None = None) -> int:
@@ -178,7 +183,7 @@ def optimise(
     polish = _polish(prob, best)
     if polish is not None and polish["improved"]:
         best, fitness = polish["x"], polish["fitness"]
-    rep, traj = _report_swing(prob, best)
+    rep, traj = _report_swing(prob, best, fitness)  # the search's fitness of `best`
     opt = cfg.optimiser
     result = {
         "objective": opt.objective,

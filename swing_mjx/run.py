@@ -312,6 +312,15 @@ def _history_row(g: int, state: optimiser.GAState, f, pen, gx, elapsed: float) -
     ]
 
 
+def _progress(g: int, gens: int, row: list[float], unit: str, timed: list[float]) -> str:
+    """One generation's line; the time left from the generations that compiled nothing."""
+    left = f"~{np.median(timed) * (gens - g):5.0f}s left" if timed else "time left after the next one"
+    return (
+        f"gen {g:4d}/{gens}  best {row[1]:8.3f} ({unit})  gen-best Gx {row[5]:6.2f}  "
+        f"mean {row[2]:9.3f}  elapsed {row[-1]:6.1f}s  {left}"
+    )
+
+
 def optimise(
     prob: Problem,
     out: Path | None = None,
@@ -325,8 +334,8 @@ def optimise(
     """Run the GA; returns {'best_x', 'best_f', 'history', 'names', 'state'}.
 
     Checkpoints go under `out` (resume reads them; `write=False`: read, never written, as in every
-    process of a distributed run but the first). `base` sets the shaft (traced: a new shaft does not recompile);
-    `step_fns` reuses the compiled functions of an earlier call (`make_steps`).
+    process of a distributed run but the first). `base` sets the shaft (traced: a new shaft does
+    not recompile); `step_fns` reuses the compiled functions of an earlier call (`make_steps`).
     """
     log = log or (lambda s: print(s, file=sys.stderr, flush=True))
     opt = prob.cfg.optimiser
@@ -358,11 +367,7 @@ def optimise(
         if not compiles:
             timed.append(time.time() - t_gen)
         hist.append(row)
-        left = f"~{np.median(timed) * (gens - g):5.0f}s left" if timed else "time left after the next one"
-        log(
-            f"gen {g:4d}/{gens}  best {row[1]:8.3f} ({prob.objective.unit})  gen-best Gx {row[5]:6.2f}  "
-            f"mean {row[2]:9.3f}  elapsed {row[-1]:6.1f}s  {left}"
-        )
+        log(_progress(g, gens, row, prob.objective.unit, timed))
         if ckpt is not None and write and (g % int(opt.checkpoint_every) == 0 or g == gens):
             _save_checkpoint(ckpt, state, hist, prob.cfg)
         if stop_after is not None and g >= stop_after:

@@ -20,9 +20,8 @@ def tiny():
 def test_same_seed_same_result_and_resume_equals_uninterrupted(tiny, tmp_path):
     cfg, prob, steps = tiny
     a = run.optimise(prob, tmp_path / "a", step_fns=steps, log=lambda s: None)
-    b = run.optimise(prob, tmp_path / "b", step_fns=steps, log=lambda s: None)
-    assert np.array_equal(a["best_x"], b["best_x"]) and a["best_f"] == b["best_f"]
-    # "kill" a run after generation 2 (its last checkpoint), then resume it
+    # "kill" a run after generation 2 (its last checkpoint), then resume it: the same seed gives
+    # the same result, and the resumed run the uninterrupted one's
     run.optimise(prob, tmp_path / "c", step_fns=steps, log=lambda s: None, stop_after=2)
     c = run.optimise(prob, tmp_path / "c", resume=True, step_fns=steps, log=lambda s: None)
     assert np.array_equal(a["best_x"], c["best_x"]) and a["best_f"] == c["best_f"]

@@ -78,8 +78,10 @@ def test_shafts_are_traced_no_recompilation(su, cfg, timing, params):
 def test_run_sweep_writes_the_table_and_figures(tmp_path):
     import csv
 
-    sets = ["sim.horizon=0.3", "sim.dt=0.0005", "sweep.flexes=['R', 'X']"]  # (the rigid club: one more model)
-    cfg = config.load("configs/paper.toml", sets + ["sweep.generations=1", "sweep.population=8"])
+    # the tiny CLI run's problem (conftest.TINY), so the GA step's compile is shared; the rigid club
+    # would be one more model
+    sets = ["sim.horizon=0.3", "sim.dt=0.0005", "sweep.flexes=['R', 'X']"]
+    cfg = config.load("configs/quick.toml", sets + ["sweep.generations=1", "sweep.population=8"])
     assert sweep.run_sweep(cfg, tmp_path, quick=False, log=lambda s: None) == 0
     rows = list(csv.DictReader(open(tmp_path / "sweep.csv")))
     runs = [(r["flex"], r["run"]) for r in rows]
