@@ -43,12 +43,13 @@ class GAState:
 def init(key: jax.Array, params: GAParams, pop_size: int) -> GAState:
     n = params.lo.shape[0]
     pop = params.lo + jax.random.uniform(key, (pop_size, n)) * (params.hi - params.lo)
+    # strongly typed like the states `tell` returns, so a jitted step sees one signature
     return GAState(
         pop=pop,
-        fit=jnp.full(pop_size, -jnp.inf),
+        fit=jnp.full(pop_size, -jnp.inf, pop.dtype),
         best_x=pop[0],
-        best_f=jnp.asarray(-jnp.inf),
-        gen=jnp.asarray(0),
+        best_f=jnp.full((), -jnp.inf, pop.dtype),
+        gen=jnp.zeros((), jnp.int32),
     )
 
 

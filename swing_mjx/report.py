@@ -104,7 +104,7 @@ def headline(r: dict) -> str:
         return "diverged: the simulation went non-finite (try a smaller sim.dt)"
     if st == "no_impact":
         short = r.get("short_of_ball_m")
-        far = f", {short:.2f} m short of the ball" if short is not None else ""
+        far = f", {short:.2f} m short of the ball" if short else ""
         return f"no impact: the clubhead never crossed the ball's plane toward the target{far}"
     t = r["impact_time_s"]
     if st == "miss":
