@@ -60,7 +60,9 @@ def launch(n: int, devices: int, args: argparse.Namespace) -> dict:
         port = s.getsockname()[1]
     cmd = [sys.executable, __file__, "--worker", "--processes", str(n), "--devices", str(devices)]
     cmd += ["--population", str(args.population), "--generations", str(args.generations), "--port", str(port)]
-    procs = [subprocess.Popen(cmd + ["--process-id", str(i)], stdout=subprocess.PIPE, text=True) for i in range(n)]
+    procs = [
+        subprocess.Popen(cmd + ["--process-id", str(i)], stdout=subprocess.PIPE, text=True) for i in range(n)
+    ]
     outs = [p.communicate()[0] for p in procs]
     if any(p.returncode for p in procs):
         raise SystemExit(f"a worker failed: {[p.returncode for p in procs]}")
@@ -86,7 +88,9 @@ def main() -> None:
     print("| processes x devices | members/s | s/generation |")
     print("|---|---|---|")
     for r in rows:
-        print(f"| {r['processes']} x {r['devices'] // r['processes']} | {r['members_per_s']} | {r['s_per_generation']} |")
+        print(
+            f"| {r['processes']} x {r['devices'] // r['processes']} | {r['members_per_s']} | {r['s_per_generation']} |"
+        )
 
 
 if __name__ == "__main__":
