@@ -217,7 +217,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.cmd in ("plot", "report"):
             return commands.finished_run(args.cmd, args.run_dir, getattr(args, "json", False))
         if args.cmd == "config":
-            print(commands.list_config(config.load(args.config, args.set)))
+            print(config.to_toml(config.load(args.config, args.set)))  # every key, value and unit
             return 0
         _join_cluster(args)
     except errors as e:

@@ -272,8 +272,3 @@ def finished_run(cmd: str, run_dir: Path, as_json: bool) -> int:
         paths.append(plots.golfer_fit(kinematics.from_config(cfg.golfer), rows, run_dir))
     _log(f"drew {len(paths)} figures in {run_dir}/")
     return 0
-
-
-def list_config(cfg: config.Config) -> str:
-    """Every key, its value and unit, as TOML (the config's own values where one was given)."""
-    return config.to_toml(cfg)

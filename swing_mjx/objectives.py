@@ -66,11 +66,21 @@ def range_excess_deg(s: Summary, pen: config.Penalty) -> jax.Array:
     return jnp.rad2deg(jnp.max(jnp.maximum(jnp.maximum(lo - s.q_min, s.q_max - hi), 0.0)))
 
 
+def miss_distance(s: Summary, ball: jax.Array) -> jax.Array:
+    """How far (m) from the ball the clubhead crossed its plane (meaningful with an impact)."""
+    at = s.at_impact
+    return jnp.sqrt((at[COL["rc_y"]] - ball[1]) ** 2 + (at[COL["rc_z"]] - ball[2]) ** 2)
+
+
+def short_of_ball(s: Summary, ball: jax.Array) -> jax.Array:
+    """How far (m) the clubhead's furthest point toward the target stayed behind the ball."""
+    return jnp.maximum(ball[0] - s.rc_x_max, 0.0)
+
+
 def penalties(s: Summary, ball: jax.Array, pen: config.Penalty) -> dict[str, jax.Array]:
     """Each penalty (m/s, >= 0) of one swing."""
     at = s.at_impact
-    miss = jnp.sqrt((at[COL["rc_y"]] - ball[1]) ** 2 + (at[COL["rc_z"]] - ball[2]) ** 2)
-    miss = jnp.maximum(miss - pen.miss_tolerance, 0.0) + jnp.maximum(-s.rc_z_min, 0.0)
+    miss = jnp.maximum(miss_distance(s, ball) - pen.miss_tolerance, 0.0) + jnp.maximum(-s.rc_z_min, 0.0)
     face = jnp.maximum(jnp.abs(at[COL["face"]]) - pen.face_tolerance_deg, 0.0)
     chest = jnp.maximum(pen.arm_torso_clearance - s.chest_gap_min, 0.0)
     hit = s.impact
@@ -79,9 +89,7 @@ def penalties(s: Summary, ball: jax.Array, pen: config.Penalty) -> dict[str, jax
         "face": jnp.where(hit, pen.face_per_deg * face, 0.0),
         "arm_torso": pen.arm_torso_per_m * chest,
         "range": pen.range_per_deg * range_excess_deg(s, pen),
-        "no_impact": jnp.where(
-            hit, 0.0, pen.no_impact + pen.miss_per_m * jnp.maximum(ball[0] - s.rc_x_max, 0.0)
-        ),
+        "no_impact": jnp.where(hit, 0.0, pen.no_impact + pen.miss_per_m * short_of_ball(s, ball)),
     }
 
 

@@ -133,9 +133,7 @@ def strobe(points: np.ndarray, times: np.ndarray, ball: np.ndarray, out: Path, e
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(times[pick[0]], times[pick[-1]]))
     fig.colorbar(sm, ax=axs, shrink=0.8, label="time (s): top of the backswing (dark) to impact (light)")
     fig.suptitle(f"Strobe every {1000 * every:.0f} ms")
-    fig.savefig(out / "strobe.png", dpi=90)  # colorbar axes: no tight_layout
-    plt.close(fig)
-    return out / "strobe.png"
+    return _save(fig, out / "strobe.png", tight=False)  # the colour bar's axes: no tight layout
 
 
 def speed_sources(rep: dict, out: Path) -> Path:
@@ -184,9 +182,10 @@ def convergence(hist: np.ndarray, out: Path, unit: str = "m/s") -> Path:
     return _save(fig, out / "convergence.png")
 
 
-def _save(fig, path: Path) -> Path:
+def _save(fig, path: Path, tight: bool = True) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.tight_layout()
+    if tight:
+        fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)
     return path

@@ -15,6 +15,7 @@ from typing import Any
 import jax.numpy as jnp
 import numpy as np
 
+from . import objectives
 from .names import JOINTS
 from .simulate import COL, Summary
 
@@ -23,17 +24,16 @@ STATUSES = ("impact", "miss", "no_impact", "diverged")
 
 def status(s: Summary, ball: np.ndarray | None, miss_tolerance: float) -> dict:
     """The swing's status and, where it applies, how far it missed or stayed short (m)."""
-    at = np.asarray(s.at_impact, float)
     if not bool(s.finite):
         return {"status": "diverged"}
     if not bool(s.impact):
         out: dict[str, Any] = {"status": "no_impact"}
         if ball is not None:
-            out["short_of_ball_m"] = max(float(ball[0]) - float(s.rc_x_max), 0.0)
+            out["short_of_ball_m"] = float(objectives.short_of_ball(s, jnp.asarray(ball)))
         return out
     if ball is None:
         return {"status": "impact"}
-    miss = math.hypot(at[COL["rc_y"]] - float(ball[1]), at[COL["rc_z"]] - float(ball[2]))
+    miss = float(objectives.miss_distance(s, jnp.asarray(ball)))
     return {"status": "impact" if miss <= miss_tolerance else "miss", "miss_distance_m": miss}
 
 
