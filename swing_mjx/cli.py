@@ -173,10 +173,10 @@ def _checked(args: argparse.Namespace):
         return cfg, None
     rundir.check_target(out)
     ckpt = out / run.CHECKPOINT
-    if getattr(args, "cont", False):
-        args.resume, args.force = _resumable(ckpt, cfg), out.is_dir()
-        args.force = args.force and not args.resume
-    if getattr(args, "resume", False) and ckpt.exists():
+    if getattr(args, "cont", False):  # _resumable verifies the checkpoint
+        args.resume = _resumable(ckpt, cfg)
+        args.force = out.is_dir() and not args.resume
+    elif getattr(args, "resume", False) and ckpt.exists():
         run.load_checkpoint(ckpt, cfg)  # before any compile: one line if it does not belong here
     resume = getattr(args, "resume", False)
     if not distributed.writer():  # only process 0 writes the run directory

@@ -19,6 +19,7 @@ from . import (
     export,
     model,
     native,
+    objectives,
     outcomes,
     plots,
     report,
@@ -59,6 +60,10 @@ def analyse(
     if search_f is None:
         _, _, search_f = run.evaluate_member(prob, x)
     sim = prob.cfg.sim
+    _log(
+        f"re-simulating the swing on MuJoCo's C engine ({sim.report_integrator}, dt {1000 * sim.report_dt:g} ms) "
+        "for the report ..."
+    )
     rcfg = config.merge(prob.cfg, {"sim": {"integrator": sim.report_integrator, "dt": sim.report_dt}})
     rb = model.build(rcfg)
     genes = controls.unravel(prob.objective.controls, np.asarray(x))
@@ -121,20 +126,9 @@ SWING_FILES = (
 )
 
 
-def _report_swing(
-    prob: run.Problem, x: np.ndarray, search_f: float | None = None
-) -> tuple[dict, tuple[np.ndarray, ...]]:
-    sim = prob.cfg.sim
-    _log(
-        f"re-simulating the swing on MuJoCo's C engine ({sim.report_integrator}, dt {1000 * sim.report_dt:g} ms) "
-        "for the report ..."
-    )
-    return analyse(prob, x, search_f)
-
-
 def simulate_one(cfg: config.Config, out: Path | None, as_json: bool, argv: list[str] | None = None) -> int:
     prob = run.make_problem(cfg)
-    rep, traj = _report_swing(prob, config_member(prob))
+    rep, traj = analyse(prob, config_member(prob))
     print(report.to_json(rep) if as_json else report.format_report(rep))
     if out is not None:
         (out / "config.toml").write_text(config.to_toml(cfg))
@@ -183,7 +177,7 @@ def optimise(
     polish = _polish(prob, best)
     if polish is not None and polish["improved"]:
         best, fitness = polish["x"], polish["fitness"]
-    rep, traj = _report_swing(prob, best, fitness)  # the search's fitness of `best`
+    rep, traj = analyse(prob, best, fitness)  # the search's fitness of `best`
     opt = cfg.optimiser
     result = {
         "objective": opt.objective,
@@ -256,6 +250,7 @@ def finished_run(cmd: str, run_dir: Path, as_json: bool) -> int:
     if kind == "sweep":
         raise rundir.RunDirError(f"'{run_dir}': a sweep's figures are drawn by the sweep itself")
     rep = res["report"] if kind == "optimise" else res
+    obj = objectives.get(res.get("objective", "speed"))
     try:
         z = np.load(run_dir / "trajectory.npz")
         rows, pts, ball = z["samples"], z["skeleton"], z["ball"]
@@ -264,9 +259,8 @@ def finished_run(cmd: str, run_dir: Path, as_json: bool) -> int:
     paths = draw_swing(run_dir, rows, pts, ball, rep)
     if (run_dir / "history.csv").is_file():
         hist = np.loadtxt(run_dir / "history.csv", delimiter=",", skiprows=1, ndmin=2)
-        unit = "-RMSE deg" if res.get("objective") == "validate" else "m/s"
-        paths.append(plots.convergence(hist, run_dir, unit))
-    if res.get("objective") == "validate" and cfg.golfer.csv:
+        paths.append(plots.convergence(hist, run_dir, obj.unit))
+    if obj.uses_golfer and cfg.golfer.csv:
         from . import kinematics
 
         paths.append(plots.golfer_fit(kinematics.from_config(cfg.golfer), rows, run_dir))

@@ -146,7 +146,7 @@ def format_report(r: dict) -> str:
             "RMSE to the golfer " + "  ".join(f"{k} {x:.2f}" for k, x in r["rmse_deg"].items()) + " deg"
         )
     if "fitness" in r:
-        unit = "-RMSE deg" if r.get("objective") == "validate" else "m/s"
+        unit = objectives.get(r.get("objective", "speed")).unit
         lines.append(
             f"fitness {r['fitness']:.2f} {unit}; penalties "
             + ", ".join(f"{k} {x:.2f}" for k, x in r.get("penalties", {}).items())

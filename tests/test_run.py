@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from conftest import TINY
 
-from swing_mjx import cli, config, run
+from swing_mjx import cli, config, report, run
 
 
 @pytest.fixture(scope="module")
@@ -35,7 +35,7 @@ def test_optimise_cli_writes_run_directory(tiny_cli_run, capsys):
     rc, out, stdout, stderr = tiny_cli_run
     assert rc == 0
     res = json.loads(stdout)  # stdout is one strict JSON object and nothing else
-    assert res["status"] == res["report"]["status"] in ("impact", "miss", "no_impact", "diverged")
+    assert res["status"] == res["report"]["status"] in report.STATUSES
     assert "compiling" in stderr and str(out) in stderr
     for name in (
         "config.toml",
