@@ -12,6 +12,7 @@ import mujoco
 import numpy as np
 
 from . import (
+    checks,
     config,
     contributions,
     controls,
@@ -77,6 +78,7 @@ def analyse(
         "dt_s": rcfg.sim.dt,
     }
     rep.update(contributions.report(rb, rows, qpos, qvel, rep["impact_time_s"]))
+    rep.update(checks.report(rb, rows, qpos, qvel, rep, np.asarray(genes.onset)))
     return rep, (rows, qpos, qvel)
 
 

@@ -15,14 +15,22 @@ whole range, and no choice is flipped behind the user's back (see docs/model.md)
 * the lead arm at the top: `top_arm_elevation_deg`, `top_arm_azimuth_deg`. The arm keeps the angle
   to `Sz` it has at the top (it moves on a cone about `Sz`; 90 deg is the paper's "moved in the
   adduction-abduction plane");
-* the wrist axis at the top: `wrist_axis_deg`, its angle about the arm from the part of `Sz`
-  perpendicular to the arm (0: the club cocks in the arm's own ab/adduction plane). Positive
-  `Q_Wrist` (uncocking) is the right-hand rotation about it; the club at the top lies at
-  `Q_Wrist` included angle from the arm;
+* the wrist axis: `wrist_axis_deg`, in the pose `wrist_axis_pose` names. At the "top", its angle
+  about the arm from the part of `Sz` perpendicular to the arm (0: the club cocks in the arm's own
+  ab/adduction plane). At the "address", its angle from the face normal (projected perpendicular to
+  the shaft) toward the toe: 0 is the hinge the paper's text fixes ("near impact; it [ulnar
+  deviation] produces clubhead motion which is perpendicular to the intended direction of ball
+  flight", and "the engagement of M_Wrist is evident from the small positive bump in toe-up
+  deflection"), 90 a hinge along the toe line. Both poses name the same hinge: a turn of the hinge
+  about the arm at the top is the same turn about the shaft at the address. Positive `Q_Wrist`
+  (uncocking) is the right-hand rotation about it; the club at the top lies at `Q_Wrist` included
+  angle from the arm;
 * the address: torso at `address_torso_deg`, `Q_Arm = address_q_arm_deg` (the zero of `Q_Arm` is
   the top), wrist straight, and `Q_Shoulder` where the clubhead is lowest on its arc. The face is
   square to the target there with the club's loft, and the ball is the clubhead point there (moved
-  by `ball_offset`); the hub's height puts that point at `ball_height`.
+  by `ball_offset`); the hub's height puts that point at `ball_height`. The head's sole line (the
+  horizontal line along the face toward the toe at the address) is fixed in the head, so its
+  elevation at impact is the change of the club's lie (toe up +).
 
 All frames are returned in world coordinates at `qpos = 0`, i.e. `Q = (0, 0, 0, 180) deg` with the
 shaft straight: the configuration the MJCF is written in. Rotations compose as a product of
@@ -73,6 +81,9 @@ class Geometry:
     wrist_axis: np.ndarray  # wrist (ulnar/radial deviation) axis, positive = uncocking
     club_rot: np.ndarray  # 3x3, columns: toe (x), back of face (y), shaft toward head (z)
     face_normal: np.ndarray  # outward face normal in the club frame
+    sole_line: np.ndarray  # the head's toe line, horizontal at the address, in the club frame
+    loft_deg: float  # the club's static loft: the face normal's elevation at the address
+    hinge_to_face_deg: float  # the wrist hinge at the address, from the face normal toward the toe
     arm_sign: int  # sign of the arm joint axis along arm_dir
     address_q_deg: np.ndarray  # (4,) paper angles of the address pose
     ball: np.ndarray  # clubhead point at the address, plus the ball offset
@@ -119,6 +130,41 @@ def _address_shoulder(
     return q_s_a, a_addr
 
 
+def _club_at_address(a_addr: np.ndarray) -> np.ndarray:
+    """The club frame at the address (columns toe, back of the face, shaft toward the head): the
+    shaft along the arm, the face square (its back toward -x)."""
+    back = np.array([-1.0, 0.0, 0.0])
+    y_c = unit(back - (back @ a_addr) * a_addr)
+    return np.column_stack([np.cross(y_c, a_addr), y_c, a_addr])
+
+
+def _face_basis(club_addr: np.ndarray, loft: float) -> tuple[np.ndarray, np.ndarray]:
+    """At the address: the face normal's part perpendicular to the shaft, and the direction a
+    right-hand quarter turn about the shaft takes it to (toward the toe)."""
+    z_c = club_addr[:, 2]
+    fn = np.array([np.cos(loft), 0.0, np.sin(loft)])
+    e1 = unit(fn - (fn @ z_c) * z_c)
+    return e1, np.cross(z_c, e1)
+
+
+def _hinge_angle(hinge: np.ndarray, basis: tuple[np.ndarray, np.ndarray]) -> float:
+    """The hinge's angle (deg) from the face normal toward the toe, in (-180, 180]."""
+    return float(np.degrees(np.arctan2(hinge @ basis[1], hinge @ basis[0])))
+
+
+def _wrist_axis_at_top(
+    g: config.GeometryChoices, a_top: np.ndarray, perp: np.ndarray, to_address: np.ndarray, basis
+) -> np.ndarray:
+    """The wrist hinge at the top: `perp` (Sz's part perpendicular to the arm) turned about the arm
+    by `wrist_axis_deg`, or, given at the address, by what puts it that far from the face normal
+    there (`to_address` maps a top vector to the address; a turn about the arm at the top is the
+    same turn about the shaft at the address)."""
+    turn = np.deg2rad(g.wrist_axis_deg)
+    if g.wrist_axis_pose == "address":
+        turn -= np.deg2rad(_hinge_angle(to_address @ unit(perp), basis))
+    return rot(a_top, turn) @ unit(perp)
+
+
 def derive(g: config.GeometryChoices, segments: config.Segments, q_top_deg: tuple[float, ...]) -> Geometry:
     """Solve the geometry from the config's [geometry] choices and the top pose (deg)."""
     tz = torso_axis(g)
@@ -139,21 +185,20 @@ def derive(g: config.GeometryChoices, segments: config.Segments, q_top_deg: tupl
             "(shoulder_axis_*), so wrist_axis_deg has no reference"
         )
     arm0 = rot(sz, -q_s_top) @ a_top  # arm direction at Q_Shoulder = 0
-    w_top = rot(a_top, np.deg2rad(g.wrist_axis_deg)) @ unit(perp)
-    w0 = rot(sz, -q_s_top) @ w_top
 
     q_s_a, a_addr = _address_shoulder(r_t, sz, arm0, q_s_top)
 
-    # Club frame at the address: shaft toward the head, back of the face toward -x (face square).
-    z_c = a_addr
-    back = np.array([-1.0, 0.0, 0.0])
-    y_c = unit(back - (back @ z_c) * z_c)
-    club_addr = np.column_stack([np.cross(y_c, z_c), y_c, z_c])
+    club_addr = _club_at_address(a_addr)
     sign = int(g.arm_rotation_sign)
     r_chain = r_t @ rot(sz, q_s_a) @ rot(arm0, sign * q_a_a)
     club0 = r_chain.T @ club_addr
     loft = np.deg2rad(g.club_loft_deg)
     face_normal = club_addr.T @ np.array([np.cos(loft), 0.0, np.sin(loft)])
+    toe = club_addr[:, 0]
+    sole_line = club_addr.T @ unit(np.array([toe[0], toe[1], 0.0]))
+
+    basis = _face_basis(club_addr, loft)
+    w0 = rot(sz, -q_s_top) @ _wrist_axis_at_top(g, a_top, perp, r_chain @ rot(sz, -q_s_top), basis)
 
     # Hub height: the clubhead point at the address sits at ball_height.
     shoulder_rel = half * (rot(tz, -np.pi / 2) @ np.array([1.0, 0.0, 0.0]))
@@ -171,6 +216,9 @@ def derive(g: config.GeometryChoices, segments: config.Segments, q_top_deg: tupl
         wrist_axis=w0,
         club_rot=club0,
         face_normal=face_normal,
+        sole_line=sole_line,
+        loft_deg=float(g.club_loft_deg),
+        hinge_to_face_deg=_hinge_angle(r_chain @ w0, basis),
         arm_sign=sign,
         address_q_deg=np.rad2deg([q_t_a, q_s_a, q_a_a, np.pi]),
         ball=ball,

@@ -146,10 +146,12 @@ def build(cfg: config.Config) -> Built:
 
 
 def address_summary(built: Built) -> dict:
-    """The address pose the geometry implies, for reports: hub height, ball, paper angles."""
+    """The address pose the geometry implies, for reports: hub height, ball, paper angles, and the
+    wrist hinge's angle from the face normal toward the toe (0: the hinge the paper's text fixes)."""
     g = built.geom
     return {
         "hub_height_m": float(g.hub[2]),
+        "wrist_hinge_to_face_deg": float(g.hinge_to_face_deg),
         "ball_m": [float(x) for x in built.ball],
         "q_deg": dict(zip(JOINTS, map(float, g.address_q_deg))),
     }

@@ -7,7 +7,8 @@ one `register` call.
 
 * speed: `Gx` clubhead speed at impact minus penalties (all in m/s), to maximise. The penalties
   are graded so the search can climb out of a bad region: the wrist passing too close to (or
-  through) the chest, the face not square at impact, missing the ball (distance of the clubhead
+  through) the chest, the face not in "a proper position at impact" (its angle to the target, its
+  dynamic loft against the static loft, the lie's change, each beyond a tolerance), missing the ball (distance of the clubhead
   point from the ball in the ball's plane; also the clubhead going below the ground), joints beyond
   a human range, and no impact at all (a constant plus the distance the clubhead stayed short of the
   ball's plane).
@@ -82,11 +83,15 @@ def penalties(s: Summary, ball: jax.Array, pen: config.Penalty) -> dict[str, jax
     at = s.at_impact
     miss = jnp.maximum(miss_distance(s, ball) - pen.miss_tolerance, 0.0) + jnp.maximum(-s.rc_z_min, 0.0)
     face = jnp.maximum(jnp.abs(at[COL["face"]]) - pen.face_tolerance_deg, 0.0)
+    loft = jnp.maximum(jnp.abs(at[COL["loft_change"]]) - pen.loft_tolerance_deg, 0.0)
+    lie = jnp.maximum(jnp.abs(at[COL["lie"]]) - pen.lie_tolerance_deg, 0.0)
     chest = jnp.maximum(pen.arm_torso_clearance - s.chest_gap_min, 0.0)
     hit = s.impact
     return {
         "miss": jnp.where(hit, pen.miss_per_m * miss, 0.0),
         "face": jnp.where(hit, pen.face_per_deg * face, 0.0),
+        "loft": jnp.where(hit, pen.loft_per_deg * loft, 0.0),
+        "lie": jnp.where(hit, pen.lie_per_deg * lie, 0.0),
         "arm_torso": pen.arm_torso_per_m * chest,
         "range": pen.range_per_deg * range_excess_deg(s, pen),
         "no_impact": jnp.where(hit, 0.0, pen.no_impact + pen.miss_per_m * short_of_ball(s, ball)),

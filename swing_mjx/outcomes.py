@@ -11,6 +11,8 @@ works on numpy or JAX arrays, so the C reference and the MJX loop share one defi
   trace in the y-z plane, from -y toward +z (degrees; 130 = 50 deg above horizontal);
 * face angle (positive open, i.e. the face normal turned toward -y, right of the target) and
   dynamic loft (face normal above horizontal), from a face with the club's static lie and loft;
+  the loft's change from the static loft, and the lie's change (the elevation of the head's sole
+  line, which is horizontal at the address: toe up positive);
 * 2D angles (torso, arm, club) as the paper's camera saw them: the segment lines projected on the
   image plane, from the image's right horizontal.
 """
@@ -37,12 +39,14 @@ FIELDS = (
     "plane",
     "face",
     "loft",
+    "loft_change",
+    "lie",
     "ang_torso",
     "ang_arm",
     "ang_club",
     "chest_gap",
 )
-FIELD_UNITS = ("m", "m", "m", "m/s", "m/s", "m/s", "m", "m", "deg", "deg", "deg", "deg", "deg", "deg", "m")
+FIELD_UNITS = ("m", "m", "m", "m/s", "m/s", "m/s", "m", "m") + ("deg",) * 9 + ("m",)
 
 
 @dataclass(frozen=True)
@@ -57,6 +61,8 @@ class Consts:
     head_depth: float  # along Club_Distal's z, from its joint to r_c
     hosel_depth: float  # along Club_Distal's z, from its joint to the hosel (shaft end)
     face_normal: np.ndarray  # outward face normal in Club_Distal's frame
+    sole_line: np.ndarray  # the head's toe line in Club_Distal's frame, horizontal at the address
+    loft_deg: float  # the static loft
     club: np.ndarray  # body ids of the four club segments
     club_mass: np.ndarray  # their masses (kg)
     gravity: np.ndarray  # (3,) m/s^2
@@ -77,6 +83,8 @@ def consts_from(built) -> Consts:
         head_depth=float(built.head_depth),
         hosel_depth=float(built.hosel_depth),
         face_normal=np.asarray(built.face_normal),
+        sole_line=np.asarray(built.geom.sole_line),
+        loft_deg=float(built.geom.loft_deg),
         club=club,
         club_mass=np.asarray(m.body_mass[club]),
         gravity=np.asarray(m.opt.gravity),
@@ -105,6 +113,8 @@ def sample(xpos, xmat, cvel, subtree_com, c: Consts, xp=jnp):
     fn = rd @ c.face_normal
     face = xp.degrees(xp.arctan2(-fn[1], fn[0]))
     loft = xp.degrees(xp.arctan2(fn[2], xp.sqrt(fn[0] ** 2 + fn[1] ** 2)))
+    sole = rd @ c.sole_line
+    lie = xp.degrees(xp.arctan2(sole[2], xp.sqrt(sole[0] ** 2 + sole[1] ** 2)))
     right, up = c.cam_right, c.cam_up
 
     def ang(a, b):
@@ -126,6 +136,8 @@ def sample(xpos, xmat, cvel, subtree_com, c: Consts, xp=jnp):
             plane,
             face,
             loft,
+            loft - c.loft_deg,
+            lie,
             ang(rs, ls),
             ang(ls, wrist),
             ang(wrist, hosel),

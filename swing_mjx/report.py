@@ -15,7 +15,7 @@ from typing import Any
 import jax.numpy as jnp
 import numpy as np
 
-from . import objectives
+from . import checks, objectives
 from .names import JOINTS
 from .simulate import COL, Summary
 
@@ -71,6 +71,8 @@ def swing_report(
         "swing_plane_deg": {"max": float(s.plane_max), "at_impact": v("plane")},
         "face_angle_deg": v("face"),
         "dynamic_loft_deg": v("loft"),
+        "loft_change_deg": v("loft_change"),
+        "lie_change_deg": v("lie"),
         "radial_wrist_force_at_impact_n": v("radial"),
     }
     if fitness is not None:
@@ -127,7 +129,8 @@ def format_report(r: dict) -> str:
         f"shaft deflection   toe max {d['toe_max']:.1f}, toe at impact {d['toe_at_impact']:.1f}, "
         f"lag max {d['lead_lag_min']:.1f}, lead at impact {d['lead_at_impact']:.1f} cm",
         f"swing plane        max {r['swing_plane_deg']['max']:.1f}, at impact {r['swing_plane_deg']['at_impact']:.1f} deg",
-        f"face angle {r['face_angle_deg']:.1f} deg (open +), dynamic loft {r['dynamic_loft_deg']:.1f} deg, "
+        f"face angle {r['face_angle_deg']:.1f} deg (open +), dynamic loft {r['dynamic_loft_deg']:.1f} deg "
+        f"({r['loft_change_deg']:+.1f} from static), lie change {r['lie_change_deg']:+.1f} deg (toe up +), "
         f"radial wrist force {r['radial_wrist_force_at_impact_n']:.0f} N",
     ]
     split = r.get("velocity_contribution_mps")
@@ -145,6 +148,8 @@ def format_report(r: dict) -> str:
         lines.append(
             "RMSE to the golfer " + "  ".join(f"{k} {x:.2f}" for k, x in r["rmse_deg"].items()) + " deg"
         )
+    if "checks" in r:
+        lines += checks.format_checks(r["checks"])
     if "fitness" in r:
         unit = objectives.get(r.get("objective", "speed")).unit
         lines.append(

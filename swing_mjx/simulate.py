@@ -59,6 +59,8 @@ class GeometryParams:
     ball: jax.Array  # (3,)
     hub_z: jax.Array  # ()
     face_normal: jax.Array  # (3,) in Club_Distal's frame
+    sole_line: jax.Array  # (3,) in Club_Distal's frame: the toe line, horizontal at the address
+    loft_deg: jax.Array  # () the static loft
 
     @staticmethod
     def from_built(built: model.Built) -> GeometryParams:
@@ -70,6 +72,8 @@ class GeometryParams:
             ball=jnp.asarray(built.ball),
             hub_z=jnp.asarray(float(built.geom.hub[2])),
             face_normal=jnp.asarray(built.face_normal),
+            sole_line=jnp.asarray(built.geom.sole_line),
+            loft_deg=jnp.asarray(built.geom.loft_deg),
         )
 
 
@@ -253,7 +257,8 @@ def step(
 ) -> tuple[mjx.Data, jax.Array, jax.Array, jax.Array]:
     """One step from the state at t_k: the new data, the club's momentum, the sample of t_k and
     the paper angles (rad) at t_k."""
-    c = dataclasses.replace(su.consts, face_normal=geometry_of(su, p).face_normal)
+    g = geometry_of(su, p)
+    c = dataclasses.replace(su.consts, face_normal=g.face_normal, sole_line=g.sole_line, loft_deg=g.loft_deg)
     t, q, qd = d.time, d.qpos[:4] + PAPER_OFFSET, d.qvel[:4]
     tau = muscles.torque(t, qd, timing.onset, timing.duration, su.muscles, p.tm_scale, p.omega_scale)
     stop = muscles.wrist_stop(q[3], qd[3], *su.wrist_stop)
