@@ -31,23 +31,7 @@ CHOICES = (
     ("address_torso_deg", "torso addr"),
     ("ball_offset_x", "ball dx"),
 )
-SHORT = {
-    "gx_mps": "Gx",
-    "gy_mps": "Gy",
-    "gz_mps": "Gz",
-    "shaft_share": "shaft/Gx",
-    "toe_max_cm": "toe max",
-    "lag_min_cm": "lag max",
-    "lead_at_impact_cm": "lead imp",
-    "torque_torso_nm": "T torso",
-    "torque_shoulder_nm": "T shoulder",
-    "onset_inversion_s": "onset inv",
-    "plane_max_deg": "plane max",
-    "plane_at_impact_deg": "plane imp",
-    "wrist_min_deg": "wrist min",
-    "penalty_mps": "penalty",
-    "hub_height_m": "hub",
-}
+SHORT = {"hub_height_m": "hub"}  # other columns: the check's name (swing_mjx/checks.py)
 
 
 def main() -> int:
@@ -58,14 +42,14 @@ def main() -> int:
     rows = [r | {"round": Path(path).stem} for path in a.csv for r in csv.DictReader(open(path))]
     ok = sorted((r for r in rows if r["status"] == "ok"), key=lambda r: float(r["score"]))
     bad = collections.Counter(r["status"] for r in rows if r["status"] != "ok")
-    heads = ["round"] + [h for _, h in CHOICES] + [SHORT[t.name] for t in readings.TARGETS] + ["score"]
+    heads = ["round"] + [h for _, h in CHOICES] + [SHORT.get(t.name, t.name) for t in readings.TARGETS] + ["score"]
     print("| " + " | ".join(heads) + " |")
     print("|" + "---|" * len(heads))
     for r in ok[: a.top]:
         cells = [r["round"]]
         cells += [f"{float(r[k]):.0f}" if k != "ball_offset_x" else f"{float(r[k]):.2f}" for k, _ in CHOICES]
         for t in readings.TARGETS:
-            v = float(r[t.name])
+            v = float(r.get(t.name) or "nan")  # rounds before the checks lack them
             txt = (
                 "-"
                 if not math.isfinite(v)

@@ -6,8 +6,8 @@ one is a `GeometryParams` (body frames, joint axes, ball) traced through one com
 and the GA runs on every reading's population side by side: `vmap` over readings of the GA's
 `ask`/`tell` and of the population's evaluation.
 
-Each reading's optimum is then held against the targets drawn from MacKenzie & Sprigings (2009)
-and its sequel (`TARGETS`): how the clubhead speed is made, not only how large it is. `score` is
+Each reading's optimum is then held against the paper's mechanisms (`checks.CHECKS`, and the hub's
+height at the address: `TARGETS`): how the clubhead speed is made, not only how large it is. `score` is
 the sum of each target's shortfall in its own unit scale, 0 when every target is met.
 """
 
@@ -22,8 +22,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import config, contributions, controls, model, native, optimiser, run, simulate
-from .names import JOINTS
+from . import checks, config, contributions, controls, model, native, optimiser, run, simulate
 
 
 @dataclass(frozen=True)
@@ -35,56 +34,23 @@ class Target:
     unit: str
 
 
-# From the paper's optimised swing and its sequel on shaft stiffness (see docs/readings.md).
-TARGETS = (
-    Target("gx_mps", 38.0, 46.0, 1.0, "m/s"),
-    Target("gy_mps", -np.inf, 0.0, 1.0, "m/s"),
-    Target("gz_mps", 0.0, np.inf, 1.0, "m/s"),
-    Target("shaft_share", -np.inf, 0.15, 0.05, "of Gx"),
-    Target("toe_max_cm", -np.inf, 15.0, 2.0, "cm"),
-    Target("lag_min_cm", -8.0, np.inf, 2.0, "cm"),
-    Target("lead_at_impact_cm", 0.0, 8.0, 2.0, "cm"),
-    Target("torque_torso_nm", 100.0, 170.0, 10.0, "N m"),
-    Target("torque_shoulder_nm", 60.0, 110.0, 10.0, "N m"),
-    Target("onset_inversion_s", -np.inf, 0.0, 0.01, "s"),
-    Target("plane_max_deg", 150.0, 175.0, 2.0, "deg"),
-    Target("plane_at_impact_deg", 120.0, 140.0, 2.0, "deg"),
-    Target("wrist_min_deg", 40.0, np.inf, 5.0, "deg"),
-    Target("penalty_mps", -np.inf, 0.5, 1.0, "m/s"),
-    # a plausible driver address for the paper's 1.83 m golfer (not one of the paper's figures)
+# The paper's mechanisms (checks.CHECKS), and a plausible driver address for the paper's 1.83 m
+# golfer (ours, not one of the paper's figures).
+TARGETS = tuple(Target(c.name, c.lo, c.hi, c.scale, c.unit) for c in checks.CHECKS) + (
     Target("hub_height_m", 1.35, 1.50, 0.02, "m"),
 )
 
 
 def measures(result: dict) -> dict[str, float]:
-    """The targets' quantities from an optimised member's `best.json`-style result."""
+    """The targets' quantities from an optimised member's `best.json`-style result (its report's
+    `checks`, and the address's hub height)."""
     r = result["report"]
-    x = result["variables"]
     nan = float("nan")
-    if not r["impact"]:
-        return {t.name: nan for t in TARGETS}
-    v = r["clubhead_velocity_mps"]
-    split = r.get("velocity_contribution_mps") or {}
-    d = r["shaft_deflection_cm"]
-    on = [x[f"onset_{j}"] for j in JOINTS]
-    inversion = max(on[0] - on[1], 0.0) + max(on[1] - min(on[2], on[3]), 0.0)
-    return {
-        "gx_mps": v[0],
-        "gy_mps": v[1],
-        "gz_mps": v[2],
-        "shaft_share": split["shaft"][0] / v[0] if split and v[0] else nan,
-        "toe_max_cm": d["toe_max"],
-        "lag_min_cm": d["lead_lag_min"],
-        "lead_at_impact_cm": d["lead_at_impact"],
-        "torque_torso_nm": r["peak_torque_nm"]["torso"],
-        "torque_shoulder_nm": r["peak_torque_nm"]["shoulder"],
-        "onset_inversion_s": inversion,
-        "plane_max_deg": r["swing_plane_deg"]["max"],
-        "plane_at_impact_deg": r["swing_plane_deg"]["at_impact"],
-        "wrist_min_deg": r["q_min_deg"]["wrist"],
-        "penalty_mps": sum(r.get("penalties", {}).values()),
-        "hub_height_m": r.get("address", {}).get("hub_height_m", nan),
-    }
+    res = r.get("checks") or {}
+    m = {c.name: res[c.name]["value"] if c.name in res else nan for c in checks.CHECKS}
+    m = {k: nan if v is None else float(v) for k, v in m.items()}
+    m["hub_height_m"] = r.get("address", {}).get("hub_height_m", nan)
+    return m
 
 
 def shortfalls(m: dict[str, float]) -> dict[str, float]:
@@ -175,5 +141,6 @@ def results(
         genes = controls.unravel(prob.objective.controls, np.asarray(best_x[r]))
         rows, qpos, qvel = native.trajectory(b, c, genes, prob.setup.n_steps)
         rep.update(contributions.report(b, rows, qpos, qvel, rep["impact_time_s"]))
+        rep.update(checks.report(b, rows, qpos, qvel, rep, np.asarray(genes.onset)))
         out.append({"variables": dict(zip(prob.names, map(float, best_x[r]))), "fitness": f, "report": rep})
     return out

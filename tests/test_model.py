@@ -72,6 +72,40 @@ def test_wrist_axis_reading_by_hand():
     assert ws[180.0] == pytest.approx(-ws[0.0], abs=1e-9)
 
 
+def test_wrist_hinge_given_at_the_address_by_hand():
+    """`wrist_axis_pose = "address"`: 0 puts the hinge along the face normal's part perpendicular to
+    the shaft at the address, 90 along the toe; the default top reading reports its own angle there,
+    and given back at the address it is the same hinge."""
+    d = config.Config()
+    seg, gc, q0 = d.segments, d.geometry, d.initial.q_deg
+    top = geometry.derive(gc, seg, q0)
+    back = geometry.derive(
+        dataclasses.replace(gc, wrist_axis_pose="address", wrist_axis_deg=top.hinge_to_face_deg), seg, q0
+    )
+    assert back.wrist_axis == pytest.approx(top.wrist_axis, abs=1e-12)
+    loft = np.deg2rad(gc.club_loft_deg)
+    for a in (0.0, 90.0, -62.0):
+        g = geometry.derive(dataclasses.replace(gc, wrist_axis_pose="address", wrist_axis_deg=a), seg, q0)
+        assert g.hinge_to_face_deg == pytest.approx(a, abs=1e-9)
+        # the address: torso, shoulder and arm turned (wrist straight): the hinge in the world
+        qa = np.deg2rad(g.address_q_deg)
+        r = (
+            geometry.rot(g.tz, qa[0])
+            @ geometry.rot(g.sz, qa[1])
+            @ geometry.rot(g.arm_dir, g.arm_sign * qa[2])
+        )
+        hinge, club = r @ g.wrist_axis, r @ g.club_rot
+        fn = club @ g.face_normal
+        assert fn == pytest.approx([np.cos(loft), 0.0, np.sin(loft)], abs=1e-9)  # square, lofted
+        shaft = club[:, 2]
+        fn_p = (fn - (fn @ shaft) * shaft) / np.linalg.norm(fn - (fn @ shaft) * shaft)
+        assert hinge @ shaft == pytest.approx(0.0, abs=1e-9)
+        assert hinge @ fn_p == pytest.approx(np.cos(np.deg2rad(a)), abs=1e-9)
+        assert hinge @ np.cross(shaft, fn_p) == pytest.approx(np.sin(np.deg2rad(a)), abs=1e-9)
+    toe = geometry.derive(dataclasses.replace(gc, wrist_axis_pose="address", wrist_axis_deg=90.0), seg, q0)
+    assert (toe.club_rot @ [1.0, 0, 0]) @ toe.wrist_axis == pytest.approx(1.0, abs=0.02)  # ~ the toe line
+
+
 def test_address_is_the_lowest_point_of_the_arc(built, cfg):
     q = np.rad2deg(built.address_q)
     z = [pose(built, q + [0, dq, 0, 0])[1]["rc_z"] for dq in (-2.0, 0.0, 2.0)]

@@ -60,6 +60,22 @@ def test_penalties_are_graded():
     assert float(f) == pytest.approx(40.0 - sum(float(v) for v in p.values()), rel=1e-6)
 
 
+def test_a_proper_position_at_impact_penalises_loft_and_lie_beyond_tolerance():
+    """Dynamic loft 8 deg above the static loft and the toe 3 deg down (within tolerance): only the
+    loft pays, for the 2 deg beyond its tolerance; either sign of the change counts."""
+    at = np.asarray(summary().at_impact).copy()
+    at[COL["loft_change"]] = PEN.loft_tolerance_deg + 2.0
+    at[COL["lie"]] = -(PEN.lie_tolerance_deg - 3.0)
+    f, p = fitness(summary(at_impact=at))
+    assert float(p["loft"]) == pytest.approx(2.0 * PEN.loft_per_deg, rel=1e-6)
+    assert float(p["lie"]) == 0.0
+    at[COL["loft_change"]], at[COL["lie"]] = -(PEN.loft_tolerance_deg + 1.0), -(PEN.lie_tolerance_deg + 4.0)
+    f, p = fitness(summary(at_impact=at))
+    assert float(p["loft"]) == pytest.approx(PEN.loft_per_deg, rel=1e-6)
+    assert float(p["lie"]) == pytest.approx(4.0 * PEN.lie_per_deg, rel=1e-6)
+    assert float(f) == pytest.approx(40.0 - 1.0 - 4.0, rel=1e-6)
+
+
 def test_no_impact_is_graded_by_how_short_the_club_stayed():
     near = fitness(summary(impact=False, rc_x_max=0.1))[0]
     far = fitness(summary(impact=False, rc_x_max=-0.5))[0]
