@@ -23,13 +23,28 @@ def _host_devices() -> None:
         os.environ["XLA_FLAGS"] = f"{flags} --xla_force_host_platform_device_count={n}".strip()
 
 
-def _quiet_imports() -> None:
-    """Import MuJoCo MJX with its optional-backend notices ("Failed to import warp") sent to stderr,
-    so that stdout carries only what the command prints (one JSON object with --json)."""
-    import contextlib
+def _compilation_cache() -> str | None:
+    """XLA's compiled programs kept between commands, so a second `simulate` or `optimise` of the same
+    shapes skips the compile: `$SWING_MJX_CACHE` (a folder; `off` or `0`: none), else
+    `$XDG_CACHE_HOME/swing_mjx/jax` (`~/.cache/swing_mjx/jax`). JAX's own
+    `JAX_COMPILATION_CACHE_DIR`, where set, wins. The folder it uses, or None."""
+    import jax
 
-    with contextlib.redirect_stdout(sys.stderr):
-        import mujoco.mjx  # noqa: F401
+    choice = os.environ.get("SWING_MJX_CACHE", "")
+    if choice.lower() in ("off", "0", "no", "false"):
+        return None
+    path = os.environ.get("JAX_COMPILATION_CACHE_DIR") or choice
+    if not path:
+        base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+        path = os.path.join(base, "swing_mjx", "jax")
+    try:
+        os.makedirs(path, exist_ok=True)
+    except OSError:
+        return None  # an unwritable cache folder costs a compile, never the command
+    jax.config.update("jax_compilation_cache_dir", path)
+    if "JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS" not in os.environ:
+        jax.config.update("jax_persistent_cache_min_compile_time_secs", 1.0)
+    return path
 
 
 def _log(s: str) -> None:
@@ -129,6 +144,13 @@ def _cluster_flags(p: argparse.ArgumentParser) -> None:
         action="store_true",
         help="take the settings from the cluster's environment (SLURM, Open MPI, JAX_COORDINATOR_ADDRESS)",
     )
+    g.add_argument(
+        "--init-timeout",
+        type=float,
+        default=300.0,
+        metavar="SECONDS",
+        help="how long the processes wait for each other at the start (default 300); then one line, exit 2",
+    )
 
 
 def _join_cluster(args: argparse.Namespace) -> None:
@@ -141,14 +163,17 @@ def _join_cluster(args: argparse.Namespace) -> None:
         getattr(args, "distributed", False),
     )
     if c is not None:
-        distributed.initialize(c)
+        timeout = getattr(args, "init_timeout", 300.0)
+        if not timeout > 0:
+            raise distributed.DistributedError(f"--init-timeout: must be positive (got {timeout:g})")
+        distributed.initialize(c, timeout, log=_log)
 
 
 def _checked(args: argparse.Namespace):
     """The validated config of a command, and its run directory claimed (locked) where it has one."""
     import jax
 
-    from . import config, distributed, geometry, kinematics, objectives, run, rundir
+    from . import config, distributed, geometry, kinematics, native, objectives, run, rundir
 
     cfg = config.load(args.config, args.set)
     geometry.derive(cfg.geometry, cfg.segments, cfg.initial.q_deg)
@@ -162,6 +187,7 @@ def _checked(args: argparse.Namespace):
             cfg.optimiser.population if args.cmd != "sweep" else (64 if args.quick else cfg.sweep.population)
         )
         run.check_memory(pop)
+        native.check_steps(cfg)
         n = len(jax.devices())
         if jax.process_count() > 1 and pop % n:
             raise config.ConfigError(
@@ -169,6 +195,14 @@ def _checked(args: argparse.Namespace):
                 f"run shards it over its {n} devices, so it must be a multiple of {n} (got {pop})"
             )
     out = getattr(args, "out", None)
+    if out is None and args.cmd not in ("export-model", "bench"):
+        used = [
+            f
+            for f, on in (("--resume", "resume"), ("--force", "force"), ("--continue", "cont"))
+            if getattr(args, on, False)
+        ]
+        if used:
+            raise rundir.RunDirError(f"{used[0]} needs --out (the run directory it acts on)")
     if out is None or args.cmd in ("export-model", "bench"):
         return cfg, None
     rundir.check_target(out)
@@ -201,7 +235,7 @@ def _resumable(ckpt: Path, cfg) -> bool:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     _host_devices()
-    _quiet_imports()
+    _compilation_cache()
     from . import commands, config, distributed, geometry, kinematics, run, rundir
 
     errors = (

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 import sys
 from pathlib import Path
@@ -52,34 +53,49 @@ def skeleton_points(built, qpos: np.ndarray) -> np.ndarray:
     return pts
 
 
+def _native_swing(
+    prob: run.Problem, genes, integrator: str, dt: float
+) -> tuple[dict, float, tuple, model.Built]:
+    """One member on MuJoCo's C engine at a given step: its report, fitness, (rows, qpos, qvel) and
+    the model it ran on."""
+    rcfg = config.merge(prob.cfg, {"sim": {"integrator": integrator, "dt": dt}})
+    rb = model.build(rcfg)
+    rows, qpos, qvel = native.trajectory(rb, rcfg, genes, rcfg.sim.n_steps)
+    s = _rows_summary(rows, simulate.GeometryParams.from_built(rb), prob.ref)
+    rep, f = run.summary_report(prob.objective, prob.cfg.penalty, s, jnp.asarray(rb.ball))
+    return rep, f, (rows, qpos, qvel), rb
+
+
 def analyse(
     prob: run.Problem, x: np.ndarray, search_f: float | None = None
 ) -> tuple[dict, tuple[np.ndarray, ...]]:
-    """One member's report, with where its clubhead speed came from, and its full trajectory: the
-    swing re-simulated on the C engine at the report's accuracy (`sim.report_integrator`,
-    `sim.report_dt`); the search's own (MJX) fitness of it beside (`search_f`, else evaluated)."""
-    if search_f is None:
-        _, _, search_f = run.evaluate_member(prob, x)
+    """One member's report, with where its clubhead speed came from and the paper's checks, and its
+    full trajectory: the swing re-simulated on the C engine at the report's accuracy
+    (`sim.report_integrator`, `sim.report_dt`). Beside it, `search`: the same swing at the search's
+    own step (`sim.integrator`, `sim.dt`), its status and fitness (the GA's, `search_f`, where given;
+    else the C engine's at that step), so a search whose swings diverge is never hidden behind a
+    sound report."""
     sim = prob.cfg.sim
+    genes = controls.unravel(prob.objective.controls, np.asarray(x))
+    srep, sf, _, _ = _native_swing(prob, genes, sim.integrator, sim.dt)
     _log(
         f"re-simulating the swing on MuJoCo's C engine ({sim.report_integrator}, dt {1000 * sim.report_dt:g} ms) "
         "for the report ..."
     )
-    rcfg = config.merge(prob.cfg, {"sim": {"integrator": sim.report_integrator, "dt": sim.report_dt}})
-    rb = model.build(rcfg)
-    genes = controls.unravel(prob.objective.controls, np.asarray(x))
-    rows, qpos, qvel = native.trajectory(rb, rcfg, genes, rcfg.sim.n_steps)
-    s = _rows_summary(rows, simulate.GeometryParams.from_built(rb), prob.ref)
-    rep, _ = run.summary_report(prob.objective, prob.cfg.penalty, s, jnp.asarray(rb.ball))
-    rep["search_fitness"] = search_f
+    rep, _, traj, rb = _native_swing(prob, genes, sim.report_integrator, sim.report_dt)
+    rows, qpos, qvel = traj
+    search = {"integrator": sim.integrator, "dt_s": sim.dt, "status": srep["status"]}
+    search["fitness"] = sf if search_f is None else search_f
+    rep["search"] = search
+    rep["search_fitness"] = search["fitness"]
     rep["simulated_with"] = {
         "engine": "MuJoCo C, float64",
-        "integrator": rcfg.sim.integrator,
-        "dt_s": rcfg.sim.dt,
+        "integrator": sim.report_integrator,
+        "dt_s": sim.report_dt,
     }
     rep.update(contributions.report(rb, rows, qpos, qvel, rep["impact_time_s"]))
     rep.update(checks.report(rb, rows, qpos, qvel, rep, np.asarray(genes.onset)))
-    return rep, (rows, qpos, qvel)
+    return rep, traj
 
 
 _rows_summary = jax.jit(simulate.summary_of_rows)
@@ -172,7 +188,18 @@ def optimise(
         rundir.record(out, cfg, argv)
     _log("building the model ...")
     prob = run.make_problem(cfg)
-    res = run.optimise(prob, out, resume, log=_log if writer else lambda s: None, write=writer)
+    try:
+        res = run.optimise(prob, out, resume, log=_log if writer else lambda s: None, write=writer)
+    except run.Interrupted as e:
+        if writer:
+            again = " ".join(
+                a for a in (argv or ["swing-mjx", "optimise"]) if a not in ("--force", "--continue")
+            )
+            again += "" if "--resume" in again.split() else " --resume"
+            _log(
+                f"swing-mjx: stopped by {e.signame} after generation {e.gen}, checkpoint in {out}/: continue with `{again}`"
+            )
+        return run.EXIT_INTERRUPTED
     if not writer:  # process 0 reports and writes
         return 0
     best, fitness = res["best_x"], float(res["best_f"])
@@ -210,16 +237,26 @@ def sweep(cfg: config.Config, out: Path | None, quick: bool, argv: list[str] | N
 
 
 def export_model(cfg: config.Config, path: Path, force: bool) -> int:
+    if path.is_dir():
+        raise rundir.RunDirError(f"--out '{path}': is a directory (give the .xml file to write)")
     if path.exists() and not force:
         raise rundir.RunDirError(f"--out '{path}': exists (--force to replace it)")
-    if path.exists() and path.is_dir():
-        raise rundir.RunDirError(f"--out '{path}': is a directory")
     try:
         path.write_text(export.model_xml(cfg))
     except OSError as e:
         raise rundir.RunDirError(f"--out '{path}': cannot write ({e.strerror})") from None
     _log(f"wrote {path}: open it with `python -m mujoco.viewer --mjcf={path}` (keyframe 'top')")
     return 0
+
+
+def _number(v: str):
+    """A CSV cell as a number where it is one (empty: None), else the text."""
+    if v == "":
+        return None
+    try:
+        return float(v)
+    except ValueError:
+        return v
 
 
 def _read_run(run_dir: Path) -> tuple[config.Config, dict, str]:
@@ -243,7 +280,13 @@ def finished_run(cmd: str, run_dir: Path, as_json: bool) -> int:
     cfg, res, kind = _read_run(run_dir)
     if cmd == "report":
         if kind == "sweep":
-            print((run_dir / "sweep.csv").read_text(), end="")
+            text = (run_dir / "sweep.csv").read_text()
+            if as_json:
+                with open(run_dir / "sweep.csv", newline="") as f:
+                    rows = [{k: _number(v) for k, v in r.items()} for r in csv.DictReader(f)]
+                print(report.to_json({"kind": "sweep", "rows": rows}))
+            else:
+                print(text, end="")
         elif as_json:
             print(report.to_json(res))
         else:

@@ -258,7 +258,11 @@ class Golfer:
 
 @dataclass(frozen=True)
 class Sweep:
-    flexes: tuple[str, ...] = _f(["L", "A", "R", "S", "X", "rigid"], "-")
+    flexes: tuple[str, ...] = _f(
+        ["L", "A", "R", "S", "X", "rigid"],
+        "L/A/R/S/X/rigid",
+        lambda v: len(v) > 0 and all(f in ("L", "A", "R", "S", "X", "rigid") for f in v),
+    )
     generations: int = _f(20, "-", lambda v: v >= 1)
     population: int = _f(128, "-", lambda v: v >= 4)
 
@@ -453,7 +457,11 @@ def load(path: str | Path | None = None, overrides: list[str] | None = None) -> 
             raise ConfigError(f"config file '{p}': cannot read ({e.strerror})") from None
         cfg = loads(text, str(p), p.parent)
     if overrides:
-        cfg = merge(cfg, parse_set(overrides))
+        upd = parse_set(overrides)
+        csv = upd.get("golfer", {}).get("csv")
+        if isinstance(csv, str) and csv and not Path(csv).is_absolute():
+            upd["golfer"]["csv"] = str(Path(csv).resolve())  # typed relative to where the command runs
+        cfg = merge(cfg, upd)
     return _check(cfg)
 
 

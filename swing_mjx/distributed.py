@@ -11,10 +11,21 @@ Start each process with `--coordinator HOST:PORT --num-processes N --process-id 
 `--distributed` under a cluster launcher whose environment JAX reads (SLURM's `srun`, Open MPI's
 `mpirun`, or `JAX_COORDINATOR_ADDRESS` with a launcher that sets the process count and id): see
 `experiments/slurm_optimise.sh`. On CPU the processes talk through gloo collectives.
+
+Before JAX's runtime is started, the processes meet on the coordinator's port (`rendezvous`):
+process 0 listens there and says every few seconds how many it still waits for, the others knock
+until it answers. A process that is not there within `--init-timeout` seconds ends every waiting
+process with one line and exit code 2 (JAX's own start would wait, then abort the process). Only
+then does process 0 hand the port to JAX's coordination service. With `--distributed` the cluster's
+environment names the processes, and JAX's own start waits for them.
 """
 
 from __future__ import annotations
 
+import contextlib
+import socket
+import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import jax
@@ -55,12 +66,100 @@ def from_args(
     return Cluster(coordinator, num_processes, process_id)
 
 
-def initialize(c: Cluster, timeout_s: int = 300) -> None:
-    """Join the cluster (before any other JAX call of the process)."""
+PROGRESS_S = 5.0  # a waiting line this often
+
+
+def _host_port(c: Cluster) -> tuple[str, int]:
+    host, port = c.coordinator.rsplit(":", 1)
+    return host, int(port)
+
+
+def _coordinate(c: Cluster, timeout_s: float, log: Callable[[str], None]) -> None:
+    """Process 0: wait on the coordinator's port until every other process has knocked."""
+    host, port = _host_port(c)
+    start = time.monotonic()
+    try:
+        srv = socket.create_server(("", port), reuse_port=hasattr(socket, "SO_REUSEPORT"))
+    except OSError as e:
+        raise DistributedError(
+            f"--coordinator {c.coordinator}: cannot listen on port {port} ({e.strerror})"
+        ) from None
+    peers: dict[int, socket.socket] = {}
+    srv.settimeout(0.5)
+    said = start
+    try:
+        while len(peers) < c.num_processes - 1:
+            now = time.monotonic()
+            if now - start > timeout_s:
+                missing = sorted(set(range(1, c.num_processes)) - set(peers))
+                raise DistributedError(
+                    f"--init-timeout: {len(missing)} of {c.num_processes} processes (process "
+                    f"{', '.join(map(str, missing))}) did not join at {c.coordinator} within {timeout_s:g} s"
+                )
+            if now - said >= PROGRESS_S:
+                log(
+                    f"waiting for {c.num_processes - 1 - len(peers)} of {c.num_processes} processes at {c.coordinator}"
+                )
+                said = now
+            try:
+                conn, _ = srv.accept()
+            except TimeoutError:
+                continue
+            conn.settimeout(5.0)
+            try:
+                peers[int(conn.recv(64).decode().split()[1])] = conn
+            except (OSError, ValueError, IndexError):
+                conn.close()
+        for conn in peers.values():
+            conn.sendall(b"go\n")
+        for conn in peers.values():  # the peers close first: the port is free for JAX at once
+            with contextlib.suppress(OSError):
+                conn.recv(8)
+    finally:
+        for conn in peers.values():
+            conn.close()
+        srv.close()
+
+
+def _knock(c: Cluster, timeout_s: float, log: Callable[[str], None]) -> None:
+    """A process other than 0: knock at the coordinator's port until it answers "go"."""
+    host, port = _host_port(c)
+    start = said = time.monotonic()
+    while True:
+        left = timeout_s - (time.monotonic() - start)
+        if left <= 0:
+            raise DistributedError(
+                f"--init-timeout: the coordinator (process 0) at {c.coordinator} did not answer within {timeout_s:g} s"
+            )
+        if time.monotonic() - said >= PROGRESS_S:
+            log(f"waiting for the coordinator (process 0) at {c.coordinator}")
+            said = time.monotonic()
+        try:
+            with socket.create_connection((host, port), timeout=min(1.0, left)) as conn:
+                conn.sendall(f"swing-mjx {c.process_id}\n".encode())
+                conn.settimeout(max(left, 0.1))
+                if conn.recv(8).startswith(b"go"):
+                    return
+        except OSError:
+            pass
+        time.sleep(0.2)
+
+
+def rendezvous(c: Cluster, timeout_s: float, log: Callable[[str], None]) -> None:
+    """Every process of an explicit cluster (--coordinator ...) present, or DistributedError."""
+    if c.coordinator is None or c.num_processes is None or c.process_id is None or c.num_processes == 1:
+        return
+    (_coordinate if c.process_id == 0 else _knock)(c, timeout_s, log)
+
+
+def initialize(c: Cluster, timeout_s: int = 300, log: Callable[[str], None] = print) -> None:
+    """Join the cluster (before any other JAX call of the process): meet the other processes within
+    `timeout_s`, then start JAX's runtime."""
+    rendezvous(c, timeout_s, log)
     jax.config.update("jax_cpu_collectives_implementation", "gloo")
     try:
         jax.distributed.initialize(
-            c.coordinator, c.num_processes, c.process_id, initialization_timeout=timeout_s
+            c.coordinator, c.num_processes, c.process_id, initialization_timeout=max(int(timeout_s), 30)
         )
     except (ValueError, TypeError, RuntimeError) as e:
         raise DistributedError(f"joining the cluster: {str(e).splitlines()[0]}") from None

@@ -15,7 +15,7 @@ import mujoco
 import numpy as np
 
 from . import config, model
-from .names import JOINTS, PAPER_OFFSET, SHAFT_JOINTS
+from .names import JOINTS, SHAFT_JOINTS
 from .simulate import COLUMNS, UNITS
 
 
@@ -27,10 +27,12 @@ def trajectory_csv(path: Path, rows: np.ndarray) -> Path:
 
 
 def motion_file(path: Path, t: np.ndarray, qpos: np.ndarray, name: str = "swing") -> Path:
-    """The joint angles as an OpenSim Storage (.mot) file, in degrees: the paper's four angles
-    (Q_Torso, Q_Shoulder, Q_Arm, Q_Wrist) and, for a flexible club, the shaft joints."""
+    """The joint angles as an OpenSim Storage (.mot) file, in degrees: each column the value of the
+    MJCF joint it is named after (model.xml), so the file drives that model as it stands. The four
+    driven joints equal the paper's angles except `wrist`, which is Q_Wrist - 180 deg (0 = arm and
+    club in line; the paper's included angle is in trajectory.csv's `q_wrist`); then, for a flexible
+    club, the shaft joints."""
     q = np.array(qpos, float)
-    q[:, :4] += PAPER_OFFSET
     names = list(JOINTS) + list(SHAFT_JOINTS[: q.shape[1] - 4])
     data = np.column_stack([t, np.rad2deg(q[:, : len(names)])])
     header = [

@@ -99,7 +99,10 @@ def fit(t: np.ndarray, ang: np.ndarray, cutoff_hz: float, degree: int, start: st
     paper); `start="file"`: at the file's first sample."""
     fs = 1.0 / np.median(np.diff(t))
     if not cutoff_hz < fs / 2:
-        raise KinematicsError(f"golfer cutoff {cutoff_hz} Hz must be below the Nyquist {fs / 2:.1f} Hz")
+        raise KinematicsError(
+            f"config key 'golfer.cutoff_hz' ({cutoff_hz:g} Hz) must be below the samples' Nyquist frequency "
+            f"({fs / 2:.3g} Hz)"
+        )
     b, a = butter(2, cutoff_hz / (fs / 2))
     padlen = len(t) - 1  # a long odd extension: far smaller end transients than the default
     filt = np.column_stack([filtfilt(b, a, ang[:, k], padlen=padlen) for k in range(3)])
@@ -117,9 +120,21 @@ def fit(t: np.ndarray, ang: np.ndarray, cutoff_hz: float, degree: int, start: st
     return GolferFit(t=tt, angles=filt[i0:], raw=ang[i0:], coef=coef, r2=r2, t_end=float(tt[-1]))
 
 
+MAX_SPAN_S = 10.0  # a downswing file spans well under a second or two
+
+
 def load(path: str | Path, cutoff_hz: float, degree: int, start: str = "torso") -> GolferFit:
     t, ang = read_csv(path)
-    return fit(t, ang, cutoff_hz, degree, start)
+    span = float(t[-1] - t[0])
+    if span > MAX_SPAN_S:
+        raise KinematicsError(
+            f"golfer file '{path}': its times span {span:g} s, not a downswing: the time column is in "
+            "seconds (were these milliseconds?)"
+        )
+    try:
+        return fit(t, ang, cutoff_hz, degree, start)
+    except KinematicsError as e:
+        raise KinematicsError(f"golfer file '{path}': {e}") from None
 
 
 def from_config(g: config.Golfer) -> GolferFit:

@@ -4,17 +4,32 @@
 the same outcome measures as simulate.py (numpy instead of JAX). `population_rollout` runs a whole
 population with `mujoco.rollout`, one step at a time for all members at once (the muscle law needs
 each member's joint speeds every step), on all cores.
+
+MuJoCo's own warnings (e.g. "Nan, Inf or huge value in QACC" when a step is unstable) go to stderr
+through `mujoco.set_mju_user_warning`, never to stdout (where a `--json` command prints) nor to a
+`MUJOCO_LOG.TXT` in the working directory; the instability itself is read from `MjData.warning`.
 """
 
 from __future__ import annotations
 
 import os
+import sys
 
 import mujoco
 import numpy as np
 
 from . import config, controls, model, muscles, outcomes, simulate
 from .names import PAPER_OFFSET
+
+_quiet = [False]  # check_steps reads the instability itself and says it in one line
+
+
+def _warn(msg: str) -> None:
+    if not _quiet[0]:
+        print(f"MuJoCo warning: {msg}", file=sys.stderr, flush=True)
+
+
+mujoco.set_mju_user_warning(_warn)
 
 
 class _Law:
@@ -155,3 +170,27 @@ def population_rollout(
             if stop_at_impact and (k + 1) % chunk == 0 and impact.done.all():
                 return state, k + 1
     return state, n_steps
+
+
+def check_steps(cfg: config.Config) -> None:
+    """Before a long run: the config's own swing on the C engine at the search's step (`sim.dt`,
+    `sim.integrator`) and at the report's (`sim.report_dt`, `sim.report_integrator`); a step on
+    which it goes non-finite is refused in one line naming its key (a step past the stability of
+    the shaft's highest bending mode, about 1000 rad/s for the R shaft)."""
+    genes = controls.from_config(controls.Timing, cfg.timing)
+    sim = cfg.sim
+    for key, integrator, dt in (
+        ("sim.dt", sim.integrator, sim.dt),
+        ("sim.report_dt", sim.report_integrator, sim.report_dt),
+    ):
+        c = config.merge(cfg, {"sim": {"integrator": integrator, "dt": dt}})
+        _quiet[0] = True
+        try:
+            rows, _, _ = trajectory(model.build(c), c, genes, c.sim.n_steps)
+        finally:
+            _quiet[0] = False
+        if not np.isfinite(rows).all():
+            raise config.ConfigError(
+                f"config key '{key}': the config's own swing diverges at this step ({integrator}, "
+                f"{1000 * dt:g} ms): the shaft's bending needs a smaller step"
+            )

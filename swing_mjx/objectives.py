@@ -10,8 +10,9 @@ one `register` call.
   through) the chest, the face not in "a proper position at impact" (its angle to the target, its
   dynamic loft against the static loft, the lie's change, each beyond a tolerance), missing the ball (distance of the clubhead
   point from the ball in the ball's plane; also the clubhead going below the ground), joints beyond
-  a human range, and no impact at all (a constant plus the distance the clubhead stayed short of the
-  ball's plane).
+  a human range, and no impact at all (a constant plus the clubhead's closest approach to the ball:
+  at the top the clubhead is already past the ball's plane, so a distance to the plane would not
+  grade).
 * validate: minus the RMSE (deg) between the model's camera-projected angles and a golfer's fitted
   curves (kinematics.py), with the scales of Tm and omega_max among the genes.
 
@@ -40,6 +41,7 @@ class Objective:
     unit: str  # of the fitness, for progress lines and reports
     fitness: Callable[[Summary, jax.Array, config.Penalty], jax.Array]  # (summary, ball, penalty)
     uses_golfer: bool = False  # needs the golfer reference (config `golfer.csv`)
+    penalised: bool = True  # its fitness subtracts `penalties` (a report lists them only then)
     extra: Callable[[Summary], dict] | None = None  # what it adds to a swing's report
 
 
@@ -74,8 +76,9 @@ def miss_distance(s: Summary, ball: jax.Array) -> jax.Array:
 
 
 def short_of_ball(s: Summary, ball: jax.Array) -> jax.Array:
-    """How far (m) the clubhead's furthest point toward the target stayed behind the ball."""
-    return jnp.maximum(ball[0] - s.rc_x_max, 0.0)
+    """How far (m) the clubhead point stayed from the ball at its closest approach (meaningful
+    without an impact: the distance the no-impact penalty grades by, so the search can climb out)."""
+    return s.ball_gap_min
 
 
 def penalties(s: Summary, ball: jax.Array, pen: config.Penalty) -> dict[str, jax.Array]:
@@ -123,7 +126,15 @@ def _rmse_report(s: Summary) -> dict:
 
 SPEED = register(Objective("speed", controls.Timing, "m/s", speed))
 VALIDATE = register(
-    Objective("validate", controls.ScaledTiming, "-RMSE deg", validate, uses_golfer=True, extra=_rmse_report)
+    Objective(
+        "validate",
+        controls.ScaledTiming,
+        "-RMSE deg",
+        validate,
+        uses_golfer=True,
+        penalised=False,
+        extra=_rmse_report,
+    )
 )
 
 

@@ -99,30 +99,49 @@ def to_json(obj: Any, indent: int | None = None) -> str:
     return json.dumps(clean(obj), indent=indent, allow_nan=False)
 
 
+def _step(block: dict) -> str:
+    return f"{block['integrator']}, dt {1000 * block['dt_s']:g} ms"
+
+
 def headline(r: dict) -> str:
-    """One line on what happened at the ball."""
+    """One line on what happened at the ball (the report's swing; a diverged search says so first)."""
     st = r.get("status", "impact" if r["impact"] else "no_impact")
+    search = r.get("search")
+    lead = ""
+    if search and search["status"] == "diverged" and st != "diverged":
+        lead = f"WARNING: the search's swing ({_step(search)}) diverged: make sim.dt smaller. "
     if st == "diverged":
-        return "diverged: the simulation went non-finite (try a smaller sim.dt)"
+        sw = r.get("simulated_with")
+        at = f" ({_step(sw)})" if sw else ""
+        return lead + f"diverged: the report's swing{at} went non-finite (try a smaller sim.report_dt)"
     if st == "no_impact":
-        short = r.get("short_of_ball_m")
-        far = f", {short:.2f} m short of the ball" if short else ""
-        return f"no impact: the clubhead never crossed the ball's plane toward the target{far}"
+        near = r.get("short_of_ball_m")
+        far = f"; it came within {near:.3f} m of the ball" if near is not None else ""
+        return lead + f"no impact: the clubhead never crossed the ball's plane toward the target{far}"
     t = r["impact_time_s"]
     if st == "miss":
-        return f"MISS: the clubhead crossed the ball's plane at {t:.3f} s, {r['miss_distance_m']:.3f} m from the ball"
-    return f"impact at {t:.3f} s"
+        return (
+            lead
+            + f"MISS: the clubhead crossed the ball's plane at {t:.3f} s, {r['miss_distance_m']:.3f} m from the ball"
+        )
+    return lead + f"impact at {t:.3f} s"
 
 
-def format_report(r: dict) -> str:
-    """A short human-readable summary."""
-    if not r["impact"]:
-        return headline(r)
+def search_line(r: dict) -> str | None:
+    """The search setting's status and fitness, where the report's swing was re-simulated."""
+    search = r.get("search")
+    if not search:
+        return None
+    f = search.get("fitness")
+    fit = f", fitness {f:.2f}" if f is not None and math.isfinite(f) and f > objectives.WORST else ""
+    return f"search's swing     {search['status']} ({_step(search)}){fit}"
+
+
+def _impact_lines(r: dict) -> list[str]:
     vx, vy, vz = r["clubhead_velocity_mps"]
     q = r["q_at_impact_deg"]
     d = r["shaft_deflection_cm"]
-    lines = [
-        headline(r),
+    return [
         f"clubhead velocity  Gx {vx:6.1f}  Gy {vy:6.1f}  Gz {vz:6.1f} m/s  (speed {r['clubhead_speed_mps']:.1f})",
         "angles at impact   " + "  ".join(f"{k} {x:6.1f}" for k, x in q.items()) + " deg",
         "peak torques       " + "  ".join(f"{k} {x:5.0f}" for k, x in r["peak_torque_nm"].items()) + " N m",
@@ -133,6 +152,15 @@ def format_report(r: dict) -> str:
         f"({r['loft_change_deg']:+.1f} from static), lie change {r['lie_change_deg']:+.1f} deg (toe up +), "
         f"radial wrist force {r['radial_wrist_force_at_impact_n']:.0f} N",
     ]
+
+
+def format_report(r: dict) -> str:
+    """A short human-readable summary: what happened at the ball, the impact's figures where there
+    was one, the search's own swing, where the speed came from, the RMSE to a golfer, the paper's
+    checks, and the fitness (with the penalties of an objective that has them)."""
+    lines = [headline(r)] + (_impact_lines(r) if r["impact"] else [])
+    if search_line(r):
+        lines.append(search_line(r))
     split = r.get("velocity_contribution_mps")
     if split:
         lines.append(
@@ -149,13 +177,14 @@ def format_report(r: dict) -> str:
             "RMSE to the golfer " + "  ".join(f"{k} {x:.2f}" for k, x in r["rmse_deg"].items()) + " deg"
         )
     if "checks" in r:
-        lines += checks.format_checks(r["checks"])
+        found = checks.format_checks(r["checks"])
+        lines += found if r["impact"] else found[:1]  # without an impact, only the count
     if "fitness" in r:
         unit = objectives.get(r.get("objective", "speed")).unit
-        lines.append(
-            f"fitness {r['fitness']:.2f} {unit}; penalties "
-            + ", ".join(f"{k} {x:.2f}" for k, x in r.get("penalties", {}).items())
-        )
+        fit = f"fitness {r['fitness']:.2f} {unit}"
+        if r.get("penalties"):
+            fit += "; penalties " + ", ".join(f"{k} {x:.2f}" for k, x in r["penalties"].items())
+        lines.append(fit)
     return "\n".join(lines)
 
 

@@ -15,7 +15,9 @@ import csv
 import dataclasses
 import functools
 import os
+import signal
 import sys
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -25,7 +27,18 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import config, controls, kinematics, lowering, model, objectives, optimiser, report, simulate
+from . import (
+    config,
+    controls,
+    distributed,
+    kinematics,
+    lowering,
+    model,
+    objectives,
+    optimiser,
+    report,
+    simulate,
+)
 
 
 @dataclass(frozen=True, eq=False)
@@ -312,6 +325,41 @@ def _history_row(g: int, state: optimiser.GAState, f, pen, gx, elapsed: float) -
     ]
 
 
+@dataclass
+class _Loop:
+    """What every generation of one `optimise` call shares."""
+
+    prob: Problem
+    gens: int
+    g0: int
+    key: jax.Array
+    base: simulate.Params
+    first: Callable
+    step: Callable
+    cold: bool  # the functions compile in this call
+    t0: float
+    log: Callable[[str], None]
+    hist: list
+    timed: list  # durations of generations that compiled nothing (for time left)
+
+
+def _generation(lp: _Loop, g: int, state):
+    """One generation: evaluate and tell (the first compiles), its history row and progress line."""
+    key = jax.random.fold_in(lp.key, g)
+    if g == lp.g0 and lp.cold:
+        lp.log(f"gen {g:4d}/{lp.gens}  compiling the evaluation (once a run) ...")
+    t_gen = time.time()
+    state, f, pen, gx = lp.first(key, lp.base) if g == 0 else lp.step(key, state, lp.base)
+    row = _history_row(g, state, f, pen, gx, time.time() - lp.t0)
+    # the first generation of a (re)start compiles the evaluation, the second the GA's small steps
+    # around it (a fresh run's first `step`): neither says how long the rest will take
+    if not (lp.cold and g <= lp.g0 + 1):
+        lp.timed.append(time.time() - t_gen)
+    lp.hist.append(row)
+    lp.log(_progress(g, lp.gens, row, lp.prob.objective.unit, lp.timed))
+    return state
+
+
 def _progress(g: int, gens: int, row: list[float], unit: str, timed: list[float]) -> str:
     """One generation's line; the time left from the generations that compiled nothing."""
     left = f"~{np.median(timed) * (gens - g):5.0f}s left" if timed else "time left after the next one"
@@ -319,6 +367,40 @@ def _progress(g: int, gens: int, row: list[float], unit: str, timed: list[float]
         f"gen {g:4d}/{gens}  best {row[1]:8.3f} ({unit})  gen-best Gx {row[5]:6.2f}  "
         f"mean {row[2]:9.3f}  elapsed {row[-1]:6.1f}s  {left}"
     )
+
+
+EXIT_INTERRUPTED = 75  # a run stopped by SIGTERM/SIGINT after checkpointing (sysexits' EX_TEMPFAIL)
+
+
+class Interrupted(Exception):
+    """A run stopped on a signal after its generation `gen`, its checkpoint written."""
+
+    def __init__(self, gen: int, signame: str, checkpoint: Path | None):
+        super().__init__(f"{signame} after generation {gen}")
+        self.gen, self.signame, self.checkpoint = gen, signame, checkpoint
+
+
+class _Signals:
+    """SIGTERM (a cluster's notice before it kills a job; SLURM: `--signal`) and SIGINT, caught for
+    the life of a checkpointed run: the generation in hand finishes, then the run stops."""
+
+    def __init__(self, active: bool):
+        self.active = active and threading.current_thread() is threading.main_thread()
+        self.got: str | None = None
+        self.old: dict = {}
+
+    def __enter__(self) -> _Signals:
+        if self.active:
+            for sig in (signal.SIGTERM, signal.SIGINT):
+                self.old[sig] = signal.signal(sig, self._catch)
+        return self
+
+    def _catch(self, signum, _frame) -> None:
+        self.got = self.got or signal.Signals(signum).name
+
+    def __exit__(self, *exc) -> None:
+        for sig, h in self.old.items():
+            signal.signal(sig, h)
 
 
 def optimise(
@@ -336,6 +418,9 @@ def optimise(
     Checkpoints go under `out` (resume reads them; `write=False`: read, never written, as in every
     process of a distributed run but the first). `base` sets the shaft (traced: a new shaft does
     not recompile); `step_fns` reuses the compiled functions of an earlier call (`make_steps`).
+    With `out`, SIGTERM or SIGINT ends the run after the generation in hand, checkpointed, with
+    `Interrupted`; in a distributed run every process stops after the same generation when any
+    of them got the signal.
     """
     log = log or (lambda s: print(s, file=sys.stderr, flush=True))
     opt = prob.cfg.optimiser
@@ -355,23 +440,17 @@ def optimise(
     g0 = int(state.gen) if state is not None else 0
     if g0 > gens:
         log(f"the checkpoint has run all {gens} generations: nothing left to run")
-    timed: list[float] = []  # durations of generations that compiled nothing (for time left)
-    for g in range(g0, gens + 1):
-        key = jax.random.fold_in(base_key, g)
-        compiles = g == g0 and step_fns is None
-        if compiles:
-            log(f"gen {g:4d}/{gens}  compiling the evaluation (once a run) ...")
-        t_gen = time.time()
-        state, f, pen, gx = first(key, base) if g == 0 else step(key, state, base)
-        row = _history_row(g, state, f, pen, gx, time.time() - t0)
-        if not compiles:
-            timed.append(time.time() - t_gen)
-        hist.append(row)
-        log(_progress(g, gens, row, prob.objective.unit, timed))
-        if ckpt is not None and write and (g % int(opt.checkpoint_every) == 0 or g == gens):
-            _save_checkpoint(ckpt, state, hist, prob.cfg)
-        if stop_after is not None and g >= stop_after:
-            break
+    lp = _Loop(prob, gens, g0, base_key, base, first, step, step_fns is None, t0, log, hist, [])
+    with _Signals(ckpt is not None) as sig:
+        for g in range(g0, gens + 1):
+            state = _generation(lp, g, state)
+            stop = not distributed.agree(sig.got is None)  # any process signalled: all stop here
+            if ckpt is not None and write and (g % int(opt.checkpoint_every) == 0 or g == gens or stop):
+                _save_checkpoint(ckpt, state, hist, prob.cfg)
+            if stop and g < gens:
+                raise Interrupted(g, sig.got or "a signal to another process", ckpt)
+            if stop_after is not None and g >= stop_after:
+                break
     return {
         "best_x": np.asarray(state.best_x),
         "best_f": float(state.best_f),
@@ -397,7 +476,7 @@ def summary_report(
 ) -> tuple[dict, float]:
     """The report dict and the objective's fitness of one streamed summary."""
     f = float(objectives.score(obj, s, ball, pen))
-    pens = {k: float(v) for k, v in objectives.penalties(s, ball, pen).items()}
+    pens = {k: float(v) for k, v in objectives.penalties(s, ball, pen).items()} if obj.penalised else None
     r = report.swing_report(s, f, pens, np.asarray(ball), pen.miss_tolerance)
     r["objective"] = obj.name
     if obj.extra is not None:

@@ -118,7 +118,7 @@ class Summary:
     q_min: jax.Array  # (4,) smallest paper angles (rad)
     q_max: jax.Array  # (4,) largest paper angles (rad)
     chest_gap_min: jax.Array  # m: the wrist's smallest distance in front of the chest
-    rc_x_max: jax.Array  # over the whole horizon
+    ball_gap_min: jax.Array  # m: the clubhead point's closest approach to the ball, whole horizon
     rc_z_min: jax.Array  # lowest clubhead point before impact (after the first step)
     finite: jax.Array  # bool: no NaN or inf anywhere
     sse: jax.Array  # (3,) summed squared 2D-angle error against a Ref (deg^2)
@@ -137,7 +137,7 @@ class Summary:
             q_min=jnp.full(4, BIG),
             q_max=jnp.full(4, -BIG),
             chest_gap_min=big,
-            rc_x_max=-big,
+            ball_gap_min=big,
             rc_z_min=big,
             finite=jnp.asarray(True),
             sse=jnp.zeros(3),
@@ -330,7 +330,9 @@ def accumulate(
         q_min=upto(jnp.minimum(acc.q_min, q), acc.q_min),
         q_max=upto(jnp.maximum(acc.q_max, q), acc.q_max),
         chest_gap_min=upto(jnp.minimum(acc.chest_gap_min, row[COL["chest_gap"]]), acc.chest_gap_min),
-        rc_x_max=jnp.maximum(acc.rc_x_max, row[COL["rc_x"]]),
+        ball_gap_min=jnp.minimum(
+            acc.ball_gap_min, jnp.linalg.norm(row[COL["rc_x"] : COL["rc_z"] + 1] - g.ball)
+        ),
         rc_z_min=jnp.where(before & ~first, jnp.minimum(acc.rc_z_min, row[COL["rc_z"]]), acc.rc_z_min),
         finite=acc.finite & jnp.all(jnp.isfinite(row)),
         sse=acc.sse + sq,

@@ -39,6 +39,7 @@ COLS = (
     "k_mid",
     "k_tip",
     "run",
+    "status",
     "fitness",
     "gx",
     "gy",
@@ -63,6 +64,7 @@ def _row(flex, cpm, fcpm, k, kind, fit, rep) -> list:
         fcpm,
         *([k[0], k[2], k[4]] if k is not None else [np.nan] * 3),
         kind,
+        rep["status"],
         fit,
         *v,
         rep["clubhead_speed_mps"],
@@ -122,6 +124,19 @@ def _fixed_swing(prob: run.Problem, params: dict, x_fixed: np.ndarray) -> tuple[
     return rows, curves
 
 
+def format_table(table: list) -> str:
+    """The sweep's rows as a fixed-width table with a header (what `sweep` prints on stdout)."""
+
+    def cell(x) -> str:
+        if x is None or (isinstance(x, float) and not np.isfinite(x)):
+            return "-"
+        return f"{x:.4g}" if isinstance(x, float) else str(x)
+
+    cells = [list(COLS)] + [[cell(x) for x in r] for r in table]
+    widths = [max(len(r[i]) for r in cells) for i in range(len(COLS))]
+    return "\n".join("  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in cells)
+
+
 def _write(out: Path, table: list, curves: dict) -> None:
     with open(out / "sweep.csv", "w", newline="") as fh:
         w = csv.writer(fh)
@@ -156,8 +171,7 @@ def run_sweep(cfg: config.Config, out: Path | None, quick: bool, log: Callable[[
     x_fixed = best.get("R", controls.ravel(controls.from_config(prob.objective.controls, cfg.timing), xp=np))
     fixed_rows, curves = _fixed_swing(prob, params, np.asarray(x_fixed))
     table = rows + fixed_rows
-    for r in table:
-        log("  ".join(str(round(x, 2)) if isinstance(x, float) else str(x) for x in r))
+    print(format_table(table), flush=True)  # the results on stdout, progress on stderr
     if out is not None:
         _write(out, table, curves)
         log(f"results in {out}/: sweep.csv, sweep_deflections.png, sweep_vs_cpm.png, config.toml")

@@ -69,3 +69,17 @@ def test_bad_cluster_settings_are_one_line(flags, words, capsys):
 
 def test_single_process_agrees_with_itself():
     assert distributed.agree(True) and not distributed.agree(False) and distributed.writer()
+
+
+@pytest.mark.parametrize(
+    "pid, words", [(0, "1 of 2 processes (process 1) did not join"), (1, "coordinator (process 0)")]
+)
+def test_a_peer_that_never_comes_is_one_line_after_the_timeout(pid, words, capsys, monkeypatch):
+    """Process 0 alone, or process 1 with no coordinator: progress lines while waiting, then one
+    error line naming who is missing, exit 2, before JAX's runtime is touched."""
+    monkeypatch.setattr(distributed, "PROGRESS_S", 0.5)
+    flags = ["--coordinator", f"127.0.0.1:{_free_port()}", "--num-processes", "2", "--process-id", str(pid)]
+    assert cli.main(["optimise", "configs/quick.toml", "--init-timeout", "2"] + flags) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[0].startswith("waiting for") and all(line.startswith("waiting for") for line in err[:-1])
+    assert err[-1].startswith("swing-mjx: error: --init-timeout:") and words in err[-1]

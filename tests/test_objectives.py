@@ -27,7 +27,7 @@ def summary(**kw):
         q_min=np.deg2rad([0.0, 20.0, 0.0, 70.0]),
         q_max=np.deg2rad([150.0, 120.0, 90.0, 180.0]),
         chest_gap_min=0.2,
-        rc_x_max=0.5,
+        ball_gap_min=0.0,
         rc_z_min=0.02,
         finite=True,
         sse=np.zeros(3),
@@ -77,8 +77,8 @@ def test_a_proper_position_at_impact_penalises_loft_and_lie_beyond_tolerance():
 
 
 def test_no_impact_is_graded_by_how_short_the_club_stayed():
-    near = fitness(summary(impact=False, rc_x_max=0.1))[0]
-    far = fitness(summary(impact=False, rc_x_max=-0.5))[0]
+    near = fitness(summary(impact=False, ball_gap_min=0.1))[0]
+    far = fitness(summary(impact=False, ball_gap_min=0.7))[0]
     assert float(far) < float(near) < 0.0
 
 
@@ -89,7 +89,7 @@ def test_non_finite_swings_score_worst():
     at[COL["v_x"]] = np.nan
     f2, _ = fitness(summary(at_impact=at))
     assert float(f2) == objectives.WORST
-    worst_finite = fitness(summary(impact=False, rc_x_max=-100.0))[0]
+    worst_finite = fitness(summary(impact=False, ball_gap_min=100.0))[0]
     assert float(worst_finite) > objectives.WORST
 
 
@@ -113,7 +113,7 @@ def _at(**fields):
     [
         ({}, "impact", "miss_distance_m", 0.0),
         ({"at_impact": _at(rc_y=-1.48)}, "miss", "miss_distance_m", 0.48),
-        ({"impact": False, "rc_x_max": 0.05}, "no_impact", "short_of_ball_m", 0.15),
+        ({"impact": False, "ball_gap_min": 0.15}, "no_impact", "short_of_ball_m", 0.15),
         ({"finite": False, "at_impact": _at(v_x=np.nan)}, "diverged", None, None),
     ],
 )

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from swing_mjx import config, model, native, run, simulate
+from swing_mjx.simulate import COL
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +66,10 @@ def test_stopping_at_impact_streams_what_the_whole_horizon_streams(both, s, su):
         # two compiled programs in float32: the radial force (a difference quotient of momentum)
         # differs at 2e-5 relative
         np.testing.assert_allclose(getattr(s, f), getattr(full, f), rtol=1e-4, atol=1e-4, err_msg=f)
-    assert float(s.rc_x_max) < float(full.rc_x_max)  # the whole horizon ran on past the ball
+    # the closest approach to the ball is no farther than the crossing's miss (within one step's travel)
+    at = np.asarray(s.at_impact)
+    miss = np.hypot(at[COL["rc_y"]] - su.geometry.ball[1], at[COL["rc_z"]] - su.geometry.ball[2])
+    assert float(s.ball_gap_min) <= miss + at[COL["v_x"]] * su.dt
 
 
 def _energy_run(integrator: str, dt: float, seconds: float) -> np.ndarray:

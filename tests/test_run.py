@@ -145,7 +145,8 @@ def test_exports_open_in_their_readers(simulated):
         "inDegrees": "yes",
     }
     assert names[:5] == ["time", "torso", "shoulder", "arm", "wrist"]
-    assert np.allclose(data[:, 1:5], z["samples"][:, 1:5], atol=1e-6)  # the paper's angles, deg
+    # the MJCF joints' own values, deg: the paper's angles, the wrist's less 180 (in line = 0)
+    assert np.allclose(data[:, 1:5], z["samples"][:, 1:5] - [0.0, 0.0, 0.0, 180.0], atol=1e-6)
     # the exported model steps as the model the simulation runs (C engine, 200 steps)
     cfg = config.load(out / "config.toml")
     built = model.build(cfg)
@@ -380,3 +381,46 @@ def test_force_keeps_the_previous_run_and_continue_resumes_only_its_own(tiny, fi
     assert cli._resumable(out / run.CHECKPOINT, cfg)  # what --continue (make run) resumes
     assert not cli._resumable(out / run.CHECKPOINT, config.merge(cfg, {"sim": {"dt": 0.0004}}))
     assert not cli._resumable(tmp_path / "none.npz", cfg)
+
+
+def test_sigterm_checkpoints_and_resume_gives_the_uninterrupted_best(
+    tiny_cli_run, tmp_path, monkeypatch, capsys
+):
+    """SIGTERM (a cluster's notice) mid-run: the generation in hand finishes, the checkpoint is
+    written, one line names `--resume`, exit code 75; resumed, the run ends on the uninterrupted
+    run's best.json."""
+    import os
+    import signal
+
+    out = tmp_path / "run"
+    args = ["optimise", "configs/quick.toml", "--json", "--out", str(out)] + sum(
+        [["--set", s] for s in TINY], []
+    )
+    progress = run._progress
+
+    def term_after_one(g, *a):
+        if g == 1:
+            os.kill(os.getpid(), signal.SIGTERM)
+        return progress(g, *a)
+
+    monkeypatch.setattr(run, "_progress", term_after_one)
+    assert cli.main(args) == run.EXIT_INTERRUPTED == 75
+    err = capsys.readouterr().err.splitlines()
+    stop = [line for line in err if "stopped by" in line]
+    assert len(stop) == 1 and "SIGTERM after generation 1" in stop[0] and stop[0].endswith("--resume`")
+    assert (out / run.CHECKPOINT).is_file() and not (out / "best.json").exists()
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # the handler is the run's only
+    monkeypatch.setattr(run, "_progress", progress)
+    assert cli.main(args + ["--resume"]) == 0
+    capsys.readouterr()
+    a = json.loads((tiny_cli_run[1] / "best.json").read_text())
+    b = json.loads((out / "best.json").read_text())
+    assert b["variables"] == a["variables"] and b["fitness"] == a["fitness"]
+    assert b["report"]["clubhead_velocity_mps"] == a["report"]["clubhead_velocity_mps"]
+
+
+def test_resume_or_force_without_out_is_refused(capsys):
+    for flag in ("--resume", "--force", "--continue"):
+        assert cli.main(["optimise", "configs/quick.toml", flag]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert err == [f"swing-mjx: error: {flag} needs --out (the run directory it acts on)"]
