@@ -42,7 +42,12 @@ def main() -> int:
     rows = [r | {"round": Path(path).stem} for path in a.csv for r in csv.DictReader(open(path))]
     ok = sorted((r for r in rows if r["status"] == "ok"), key=lambda r: float(r["score"]))
     bad = collections.Counter(r["status"] for r in rows if r["status"] != "ok")
-    heads = ["round"] + [h for _, h in CHOICES] + [SHORT.get(t.name, t.name) for t in readings.TARGETS] + ["score"]
+    heads = (
+        ["round"]
+        + [h for _, h in CHOICES]
+        + [SHORT.get(t.name, t.name) for t in readings.TARGETS]
+        + ["score"]
+    )
     print("| " + " | ".join(heads) + " |")
     print("|" + "---|" * len(heads))
     for r in ok[: a.top]:

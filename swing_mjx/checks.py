@@ -311,7 +311,8 @@ def evaluate(sw: Swing | None) -> dict[str, dict]:
     for c in CHECKS:
         v = NAN if sw is None else float(c.measure(sw))
         ok = math.isfinite(v) and c.lo <= v <= c.hi
-        out[c.name] = {"value": v, "range": [c.lo, c.hi], "unit": c.unit, "pass": ok}
+        rng = [x if math.isfinite(x) else None for x in (c.lo, c.hi)]  # null: no bound that side
+        out[c.name] = {"value": v, "range": rng, "unit": c.unit, "pass": ok}
     return out
 
 
@@ -346,7 +347,7 @@ def format_checks(res: dict[str, dict]) -> list[str]:
     lines = [f"paper checks       {ok}/{len(res)} pass (docs/checks.md)"]
     for c in CHECKS:
         r = res[c.name]
-        lo, hi = r["range"]
+        lo, hi = c.lo, c.hi  # the JSON's range writes an open end as null
         rng = (
             f"{lo:g}..{hi:g}"
             if math.isfinite(lo) and math.isfinite(hi)

@@ -1,0 +1,225 @@
+"""What a new user hits (issue 18): each case as it was reported, now a clean result."""
+
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from swing_mjx import cli, config, kinematics, objectives, report, run, sweep
+from swing_mjx.simulate import COL, NS, Summary
+
+PAPER = str(Path("configs/paper.toml").resolve())
+
+
+def _cli(capsys, *args):
+    rc = cli.main(list(args))
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def test_a_diverging_search_is_said_with_its_key(capsys):
+    """sim.dt = 20 ms: the report's swing (RK4, 0.2 ms) hits, but the search's own diverges; the
+    report says so first, naming sim.dt."""
+    rc, out, _ = _cli(capsys, "simulate", PAPER, "--json", "--set", "sim.dt=0.02")
+    r = json.loads(out)
+    assert rc == 0 and r["status"] == "impact"
+    assert r["search"]["status"] == "diverged" and r["search"]["dt_s"] == 0.02
+    assert report.headline(r).startswith(
+        "WARNING: the search's swing (euler, dt 20 ms) diverged: make sim.dt"
+    )
+
+
+def test_a_diverging_report_keeps_stdout_json_and_the_cwd_clean(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    over = ["--set", "sim.report_dt=0.02", "--set", "sim.report_integrator='euler'"]
+    rc, out, err = _cli(capsys, "simulate", PAPER, "--json", *over)
+    r = json.loads(out)  # the whole of stdout is one JSON object
+    assert rc == 0 and r["status"] == "diverged" and r["search"]["status"] == "impact"
+    assert "MuJoCo warning: Nan, Inf or huge value in QACC" in err and "QACC" not in out
+    assert "sim.report_dt" in report.headline(r) and "sim.dt " not in report.headline(r)
+    assert list(tmp_path.iterdir()) == []  # no MUJOCO_LOG.TXT
+
+
+@pytest.mark.parametrize("key, value", [("sim.dt", "0.02"), ("sim.report_dt", "0.02")])
+def test_a_run_on_a_diverging_step_is_refused_naming_the_key(capsys, tmp_path, key, value):
+    extra = ["--set", "sim.report_integrator='euler'"] if key == "sim.report_dt" else []
+    rc, _, err = _cli(
+        capsys,
+        "optimise",
+        "configs/quick.toml",
+        "--out",
+        str(tmp_path / "r"),
+        "--set",
+        f"{key}={value}",
+        *extra,
+    )
+    lines = err.strip().splitlines()
+    assert rc == 2 and len(lines) == 1 and f"config key '{key}'" in lines[0] and "diverges" in lines[0]
+    assert not (tmp_path / "r").exists()
+
+
+def test_no_impact_says_how_close_the_clubhead_came_and_the_penalty_grades(capsys):
+    rc, out, _ = _cli(capsys, "simulate", PAPER, "--json", "--set", "timing.onset=[0.35,0.35,0.35,0.35]")
+    r = json.loads(out)
+    assert rc == 0 and r["status"] == "no_impact"
+    pen = config.Penalty()
+    assert r["short_of_ball_m"] > 0.1  # it was 0.0: measured from a point already past the ball's plane
+    assert r["penalties"]["no_impact"] == pytest.approx(
+        pen.no_impact + pen.miss_per_m * r["short_of_ball_m"], rel=1e-5
+    )
+    assert f"within {r['short_of_ball_m']:.3f} m of the ball" in report.headline(r)
+
+
+def _summary(impact: bool) -> Summary:
+    at = np.zeros(NS)
+    at[COL["v_x"]], at[COL["rc_y"]], at[COL["rc_z"]] = 40.0, -1.0, 0.03
+    at[COL["face"]] = 12.0  # a face 7 deg past the speed run's tolerance
+    return Summary(
+        impact=jnp.asarray(impact),
+        at_impact=jnp.asarray(at if impact else np.zeros(NS)),
+        toe_max=jnp.asarray(0.05),
+        lead_min=jnp.asarray(-0.04),
+        plane_max=jnp.asarray(160.0),
+        torque_peak=jnp.zeros(4),
+        q_min=jnp.zeros(4),
+        q_max=jnp.zeros(4),
+        chest_gap_min=jnp.asarray(0.2),
+        ball_gap_min=jnp.asarray(0.0 if impact else 0.4),
+        rc_z_min=jnp.asarray(0.02),
+        finite=jnp.asarray(True),
+        sse=jnp.asarray([4.0, 1.0, 9.0]) * 100,
+        n_ref=jnp.asarray(100),
+    )
+
+
+@pytest.mark.parametrize("impact", [False, True])
+def test_validate_reports_rmse_and_fitness_without_speed_penalties(impact):
+    ball = jnp.asarray([0.0, -1.0, 0.03])
+    rep, f = run.summary_report(objectives.VALIDATE, config.Penalty(), _summary(impact), ball)
+    text = report.format_report(rep)
+    assert "RMSE to the golfer torso 2.00  arm 1.00  club 3.00 deg" in text
+    assert f"fitness {f:.2f} -RMSE deg" in text and f == pytest.approx(-np.sqrt(14 / 3), rel=1e-6)
+    assert "penalties" not in text and "penalties" not in rep  # the -RMSE fitness has none
+    speed, _ = run.summary_report(objectives.SPEED, config.Penalty(), _summary(True), ball)
+    assert speed["penalties"]["face"] == pytest.approx(7.0)
+
+
+def test_report_json_of_a_sweep_is_json(tmp_path, capsys):
+    d = tmp_path / "sweep"
+    d.mkdir()
+    (d / "config.toml").write_text(config.to_toml(config.Config()))
+    with open(d / "sweep.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(sweep.COLS)
+        w.writerow(
+            [
+                "R",
+                250,
+                250.1,
+                191,
+                123,
+                55,
+                "optimised",
+                "impact",
+                46.8,
+                51.3,
+                -4.3,
+                -7.1,
+                52,
+                0.35,
+                -15,
+                7,
+                0,
+                -24,
+                -3,
+                8,
+            ]
+        )
+    rc, out, _ = _cli(capsys, "report", str(d), "--json")
+    r = json.loads(out)
+    assert rc == 0 and r["kind"] == "sweep" and r["rows"][0]["flex"] == "R" and r["rows"][0]["gx"] == 51.3
+    assert r["rows"][0]["status"] == "impact"
+
+
+def test_sweep_table_has_a_header_and_a_status():
+    row = ["R", 250.0, 250.1, 191.0, 123.0, 55.0, "optimised", "miss", 46.8, 51.3, -4.3, -7.1, 52.0, 0.35]
+    row += [-15.0, 7.0, 0.0, -24.0, -3.0, 8.0]
+    lines = sweep.format_table([row]).splitlines()
+    assert lines[0].split() == list(sweep.COLS) and lines[1].split()[7] == "miss"
+
+
+def test_an_unknown_flex_is_refused(capsys):
+    rc, _, err = _cli(capsys, "sweep", "configs/shaft_sweep.toml", "--quick", "--set", 'sweep.flexes=["Q"]')
+    assert rc == 2 and err.strip().splitlines() == [
+        "swing-mjx: error: config key 'sweep.flexes': value out of range (got ('Q',), unit L/A/R/S/X/rigid)"
+    ]
+
+
+def test_a_golfer_file_given_by_set_reruns_from_the_saved_config(tmp_path, monkeypatch):
+    cfg = config.load("configs/validate.toml", ["golfer.csv='configs/golfer_example.csv'"])
+    assert Path(cfg.golfer.csv).is_absolute() and Path(cfg.golfer.csv).is_file()
+    (tmp_path / "config.toml").write_text(config.to_toml(cfg))
+    monkeypatch.chdir(tmp_path)
+    assert config.load("config.toml").golfer.csv == cfg.golfer.csv
+
+
+def test_a_golfer_file_in_milliseconds_is_named_with_the_unit(tmp_path):
+    t = np.linspace(0.0, 300.0, 151)  # ms
+    p = tmp_path / "ms.csv"
+    kinematics.write_csv(p, t, np.column_stack([t / 3, t / 2, t]))
+    with pytest.raises(kinematics.KinematicsError) as e:
+        kinematics.load(p, 12.0, 6)
+    assert f"golfer file '{p}'" in str(e.value) and "milliseconds" in str(e.value)
+    coarse = tmp_path / "coarse.csv"
+    tc = np.linspace(0.0, 6.0, 61)  # 10 samples a second: a Nyquist of 5 Hz
+    kinematics.write_csv(coarse, tc, np.column_stack([20 * tc, 30 * tc, 40 * tc]))
+    with pytest.raises(
+        kinematics.KinematicsError, match="golfer file .*config key 'golfer.cutoff_hz' .12 Hz"
+    ):
+        kinematics.load(coarse, 12.0, 6)
+
+
+@pytest.mark.parametrize("force", [[], ["--force"]])
+def test_export_model_onto_a_directory_is_one_line(tmp_path, capsys, force):
+    rc, _, err = _cli(capsys, "export-model", PAPER, "--out", str(tmp_path), *force)
+    assert rc == 2 and err.strip().splitlines() == [
+        f"swing-mjx: error: --out '{tmp_path}': is a directory (give the .xml file to write)"
+    ]
+
+
+def test_importing_the_package_prints_nothing():
+    r = subprocess.run(
+        [sys.executable, "-c", "import swing_mjx.simulate"], capture_output=True, text=True, check=True
+    )
+    assert r.stdout == "" and "warp" not in r.stderr
+
+
+def test_the_compilation_cache_is_the_users_and_can_be_switched_off(monkeypatch, tmp_path):
+    import jax
+
+    before = jax.config.jax_compilation_cache_dir
+    monkeypatch.setenv("SWING_MJX_CACHE", "off")
+    assert cli._compilation_cache() is None
+    monkeypatch.delenv("JAX_COMPILATION_CACHE_DIR", raising=False)
+    monkeypatch.delenv("SWING_MJX_CACHE")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    try:
+        assert cli._compilation_cache() == str(tmp_path / "swing_mjx" / "jax")
+        assert jax.config.jax_compilation_cache_dir == str(tmp_path / "swing_mjx" / "jax")
+    finally:
+        jax.config.update("jax_compilation_cache_dir", before)
+
+
+def test_time_left_comes_from_generations_that_compiled_nothing(tiny_cli_run):
+    """A fresh run: generations 0 and 1 (the compiles) give no estimate; generation 2's is no more
+    than twice what the rest then took (it said 48 s with 12 s left)."""
+    lines = [line for line in tiny_cli_run[3].splitlines() if line.startswith("gen") and "elapsed" in line]
+    assert all("time left after the next one" in line for line in lines[:2])
+    est = float(lines[2].split("~")[1].split("s left")[0])
+    elapsed = [float(line.split("elapsed")[1].split("s")[0]) for line in lines]
+    assert est <= 2 * (elapsed[-1] - elapsed[2]) + 0.5
