@@ -210,21 +210,27 @@ def run_bench(
     log: Callable[[str], None] = print,
     path: str | None = None,
     overrides: list[str] | None = None,
+    pops: list[int] | None = None,
+    native_max: int | None = None,
 ) -> dict:
     """The benchmark of the config (loaded from `path` with `overrides`, which the compile-time
-    subprocesses load again)."""
-    pops = [64, 256, 1024] if quick else [64, 256, 1024, 4096]
+    subprocesses load again), at the populations `pops` (default 64, 256, 1024 and, without
+    `quick`, 4096); the C engine only up to `native_max` members (an accelerator's populations
+    would take the host's cores minutes each)."""
+    pops = pops or ([64, 256, 1024] if quick else [64, 256, 1024, 4096])
     prob = run.make_problem(cfg)
     res = _header(prob)
     for p in pops:
         res["mjx"].append(mjx_eval(prob, p))
         log(_line("mjx", res["mjx"][-1]))
-        res["native"].append(native_eval(prob, p))
-        log(_line("native", res["native"][-1]))
+        if native_max is None or p <= native_max:
+            res["native"].append(native_eval(prob, p))
+            log(_line("native", res["native"][-1]))
     res["native_single_thread_c_step"] = native_single(prob, 20000)
     res["ga_overhead"] = ga_overhead(prob, pops[-1])
     res["ga_overhead"]["fraction_of_evaluation"] = res["ga_overhead"]["seconds"] / res["mjx"][-1]["seconds"]
-    big_m, big_n = res["mjx"][-1], res["native"][-1]
+    big_n = res["native"][-1]  # the largest population both engines ran
+    big_m = next(m for m in res["mjx"] if m["population"] == big_n["population"])
     res["ratio_mjx_over_native"] = big_m["steps_per_s"] / big_n["steps_per_s"]
     res["ratio_by_population"] = {
         str(a["population"]): a["steps_per_s"] / b["steps_per_s"] for a, b in zip(res["mjx"], res["native"])
@@ -250,7 +256,11 @@ def format_table(res: dict) -> str:
             f"{a['population']:>6} {a['swings_per_s']:>14.1f} {a['steps_per_s']:>14.0f} {b['swings_per_s']:>16.1f} "
             f"{b['steps_per_s']:>15.0f} {a['steps_per_s'] / b['steps_per_s']:>7.2f}"
         )
-    lines.append(f"ratio MJX/native at the largest population: {res['ratio_mjx_over_native']:.2f}")
+    for a in res["mjx"][len(res["native"]) :]:  # beyond --native-max
+        lines.append(
+            f"{a['population']:>6} {a['swings_per_s']:>14.1f} {a['steps_per_s']:>14.0f} {'-':>16} {'-':>15} {'-':>7}"
+        )
+    lines.append(f"ratio MJX/native at the largest population both ran: {res['ratio_mjx_over_native']:.2f}")
     lines.append(
         f"single-thread C mj_step (no muscle law): {res['native_single_thread_c_step']['steps_per_s']:.0f} steps/s"
     )

@@ -117,6 +117,8 @@ def _other_commands(sub) -> None:
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     p.add_argument("--quick", action="store_true", help="a subset, under 3 minutes")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    p.add_argument("--pops", type=_pop_list, help="populations to time, e.g. 1024,4096,65536")
+    p.add_argument("--native-max", type=int, metavar="P", help="time the C engine only up to P members")
     p = sub.add_parser("export-model", help="write the config's model as a standalone MJCF file")
     _common(p, out=False)
     p.add_argument("--out", type=Path, required=True, help="the .xml file to write (must not exist)")
@@ -130,6 +132,16 @@ def _other_commands(sub) -> None:
     p.add_argument("config", nargs="?", default=None, help="TOML config (default: built-in defaults)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     p.add_argument("--list", action="store_true", help="list the keys (the default action)")
+
+
+def _pop_list(text: str) -> list[int]:
+    try:
+        pops = [int(x) for x in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected populations like 1024,4096 (got {text!r})") from None
+    if not pops or min(pops) < 4:
+        raise argparse.ArgumentTypeError(f"populations must be at least 4 (got {text!r})")
+    return pops
 
 
 def _cluster_flags(p: argparse.ArgumentParser) -> None:
@@ -278,7 +290,15 @@ def main(argv: list[str] | None = None) -> int:
     if args.cmd == "bench":
         from . import bench, report
 
-        res = bench.run_bench(cfg, quick=args.quick, log=_log, path=args.config, overrides=args.set)
+        res = bench.run_bench(
+            cfg,
+            quick=args.quick,
+            log=_log,
+            path=args.config,
+            overrides=args.set,
+            pops=args.pops,
+            native_max=args.native_max,
+        )
         print(report.to_json(res) if args.json else bench.format_table(res))
         return 0
     return 2

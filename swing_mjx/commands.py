@@ -215,6 +215,8 @@ def optimise(
         "fitness": fitness,
         "ga_fitness": float(res["best_f"]),
         "generations": int(opt.generations),
+        "generations_run": int(res["history"][-1][0]),
+        "stopped": "plateau" if int(res["history"][-1][0]) < int(opt.generations) else "generations",
         "population": int(opt.population),
         "report": rep,
     }

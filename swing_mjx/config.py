@@ -164,7 +164,7 @@ class Shaft:
 
 @dataclass(frozen=True)
 class Sim:
-    dt: float = _f(0.0002, "s", _pos)
+    dt: float = _f(0.0005, "s", _pos)  # the search's step, chosen by ranking (docs/step_ranking.md)
     horizon: float = _f(0.40, "s", _pos)
     integrator: str = _f("euler", "euler/rk4/implicitfast", _one_of("euler", "rk4", "implicitfast"))
     gravity: float = _f(9.81, "m/s^2", _nonneg)
@@ -236,6 +236,10 @@ class Optimiser:
     mutation_decay: float = _f(2.0, "-", _nonneg)
     seed: int = _f(0, "-", _in(0, 2**32 - 1))
     checkpoint_every: int = _f(10, "generations", lambda v: v >= 1)
+    # stop once the best has gained no more than plateau_tolerance over plateau_generations
+    # generations (0: run every generation; the generation count stays the ceiling)
+    plateau_generations: int = _f(20, "generations", _nonneg)
+    plateau_tolerance: float = _f(0.01, "fitness units", _nonneg)
     onset_bounds: tuple[float, float] = _f([0.0, 0.25], "s")
     duration_bounds: tuple[float, float] = _f([0.0, 0.40], "s")
     tm_scale_bounds: tuple[float, float] = _f([0.7, 1.3], "-")

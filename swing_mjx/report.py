@@ -192,6 +192,11 @@ def format_result(result: dict) -> str:
     """An optimisation's result: its best swing's report, and for a validation run the recovered
     scales and the golfer fit's R^2."""
     text = format_report(result["report"])
+    if result.get("stopped") == "plateau":
+        text += (
+            f"\nconverged          stopped after generation {result['generations_run']} of {result['generations']} "
+            "(optimiser.plateau_generations, plateau_tolerance)"
+        )
     v = result.get("variables", {})
     if "tm_scale" in v:
         text += f"\nrecovered scales   Tm x{v['tm_scale']:.3f}, omega_max x{v['omega_scale']:.3f}"

@@ -235,9 +235,15 @@ class CheckpointError(ValueError):
     """A checkpoint that does not belong to this run or is damaged; the message is one line."""
 
 
-# keys a resumed run may change: the generation count (to extend a finished run) and how often it
-# checkpoints; every other key changes the search, so the checkpoint would not be its state
-RESUMABLE_KEYS = ("optimiser.generations", "optimiser.checkpoint_every")
+# keys a resumed run may change: the generation count (to extend a finished run), how often it
+# checkpoints and when it counts as converged; every other key changes the search, so the
+# checkpoint would not be its state
+RESUMABLE_KEYS = (
+    "optimiser.generations",
+    "optimiser.checkpoint_every",
+    "optimiser.plateau_generations",
+    "optimiser.plateau_tolerance",
+)
 
 
 def _save_checkpoint(
@@ -343,6 +349,24 @@ class _Loop:
     timed: list  # durations of generations that compiled nothing (for time left)
 
 
+def _start(prob: Problem, ckpt: Path | None, log: Callable[[str], None]) -> tuple:
+    """The state, history and first generation to run: afresh, or from the checkpoint `ckpt`
+    (past the last generation where it has run them all or has converged)."""
+    if ckpt is None or not ckpt.exists():
+        return None, [], 0
+    opt = prob.cfg.optimiser
+    gens = int(opt.generations)
+    state, hist = load_checkpoint(ckpt, prob.cfg)
+    log(f"resuming from {ckpt} at generation {int(state.gen)}")
+    g0 = int(state.gen)
+    if g0 > gens:
+        log(f"the checkpoint has run all {gens} generations: nothing left to run")
+    elif plateau(hist, opt) is not None:
+        log(_plateau_line(g0 - 1, gens, plateau(hist, opt), opt) + ": nothing left to run")
+        g0 = gens + 1
+    return state, hist, g0
+
+
 def _generation(lp: _Loop, g: int, state):
     """One generation: evaluate and tell (the first compiles), its history row and progress line."""
     key = jax.random.fold_in(lp.key, g)
@@ -358,6 +382,23 @@ def _generation(lp: _Loop, g: int, state):
     lp.hist.append(row)
     lp.log(_progress(g, lp.gens, row, lp.prob.objective.unit, lp.timed))
     return state
+
+
+def plateau(hist: list[list[float]], opt: config.Optimiser) -> float | None:
+    """The best's gain over the last `plateau_generations` generations where that is no more than
+    `plateau_tolerance` (the search has converged), else None (the rule is off or not yet met)."""
+    n = int(opt.plateau_generations)
+    if n <= 0 or len(hist) <= n:
+        return None
+    gain = hist[-1][1] - hist[-1 - n][1]
+    return gain if gain <= opt.plateau_tolerance else None
+
+
+def _plateau_line(g: int, gens: int, gain: float, opt: config.Optimiser) -> str:
+    return (
+        f"converged: the best gained {gain:.4g} over the last {opt.plateau_generations} generations "
+        f"(optimiser.plateau_tolerance {opt.plateau_tolerance:g}): stopping after generation {g} of {gens}"
+    )
 
 
 def _progress(g: int, gens: int, row: list[float], unit: str, timed: list[float]) -> str:
@@ -431,24 +472,23 @@ def optimise(
     ckpt = out / CHECKPOINT if out is not None else None
     if out is not None and write:
         out.mkdir(parents=True, exist_ok=True)
-    hist: list[list[float]] = []
-    state = None
-    if resume and ckpt is not None and ckpt.exists():
-        state, hist = load_checkpoint(ckpt, prob.cfg)
-        log(f"resuming from {ckpt} at generation {int(state.gen)}")
+    state, hist, g0 = _start(prob, ckpt if resume else None, log)
     t0 = time.time() - (hist[-1][-1] if hist else 0.0)
-    g0 = int(state.gen) if state is not None else 0
-    if g0 > gens:
-        log(f"the checkpoint has run all {gens} generations: nothing left to run")
     lp = _Loop(prob, gens, g0, base_key, base, first, step, step_fns is None, t0, log, hist, [])
     with _Signals(ckpt is not None) as sig:
         for g in range(g0, gens + 1):
             state = _generation(lp, g, state)
             stop = not distributed.agree(sig.got is None)  # any process signalled: all stop here
-            if ckpt is not None and write and (g % int(opt.checkpoint_every) == 0 or g == gens or stop):
+            gain = plateau(hist, opt)  # the same history in every process: the same decision
+            if gain is not None and g < gens:
+                log(_plateau_line(g, gens, gain, opt))
+            last = g == gens or gain is not None
+            if ckpt is not None and write and (g % int(opt.checkpoint_every) == 0 or last or stop):
                 _save_checkpoint(ckpt, state, hist, prob.cfg)
-            if stop and g < gens:
+            if stop and not last:
                 raise Interrupted(g, sig.got or "a signal to another process", ckpt)
+            if gain is not None:
+                break
             if stop_after is not None and g >= stop_after:
                 break
     return {

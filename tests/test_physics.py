@@ -26,7 +26,8 @@ def test_mjx_matches_c_over_the_whole_downswing(both, s):
     """From the top to impact (past it the club keeps whirling and float32 drift grows)."""
     c = simulate.COL
     n = int(np.searchsorted(both[0][:, c["t"]], float(s.at_impact[c["t"]]))) + 1
-    assert bool(s.impact) and n > 1500  # impact at ~0.35 s: most of the horizon is compared
+    # impact at ~0.35 s: most of the 0.4 s horizon is compared
+    assert bool(s.impact) and both[0][n - 1, c["t"]] > 0.3
     rows, ref = both[0][:n], both[1][:n]
     q = slice(c["q_torso"], c["q_wrist"] + 1)
     assert np.abs(rows[:, q] - ref[:, q]).max() < 0.05  # degrees, float32 MJX vs float64 C

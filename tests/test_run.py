@@ -424,3 +424,31 @@ def test_resume_or_force_without_out_is_refused(capsys):
         assert cli.main(["optimise", "configs/quick.toml", flag]) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert err == [f"swing-mjx: error: {flag} needs --out (the run directory it acts on)"]
+
+
+def test_plateau_rule_by_hand():
+    opt = config.Optimiser(plateau_generations=3, plateau_tolerance=0.01)
+    hist = [[g, b] for g, b in enumerate([1.0, 2.0, 2.005, 2.008, 2.009])]
+    assert run.plateau(hist[:4], opt) is None  # 2.008 - 1.0 over the last 3
+    assert run.plateau(hist, opt) == pytest.approx(0.009)  # 2.009 - 2.0: converged
+    assert run.plateau(hist, config.Optimiser(plateau_generations=0)) is None  # off
+    assert run.plateau(hist, config.Optimiser(plateau_generations=3, plateau_tolerance=0.001)) is None
+
+
+def test_a_converged_search_stops_and_its_resume_has_nothing_left(tiny, tmp_path):
+    """A tolerance no gain can beat: the run stops after generation 1 (the rule needs one
+    generation of history), checkpointed; resumed, it runs nothing more."""
+    cfg, prob, steps = tiny
+    conv = run.make_problem(
+        config.merge(cfg, {"optimiser": {"plateau_generations": 1, "plateau_tolerance": 1e9}}), prob.setup
+    )
+    lines = []
+    res = run.optimise(conv, tmp_path / "r", step_fns=steps, log=lines.append)
+    assert [int(g) for g in res["history"][:, 0]] == [0, 1] and cfg.optimiser.generations == 4
+    assert "converged" in lines[-1] and "stopping after generation 1 of 4" in lines[-1]
+    again = run.optimise(conv, tmp_path / "r", resume=True, step_fns=steps, log=lines.append)
+    assert again["best_f"] == res["best_f"] and "nothing left to run" in lines[-1]
+    # off again (a resumable key), the same checkpoint runs on to the ceiling
+    off = run.make_problem(cfg, prob.setup)
+    full = run.optimise(off, tmp_path / "r", resume=True, step_fns=steps, log=lines.append)
+    assert [int(g) for g in full["history"][:, 0]] == list(range(5))

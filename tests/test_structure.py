@@ -21,7 +21,7 @@ def test_config_sections_are_frozen_and_typed():
     with pytest.raises(dataclasses.FrozenInstanceError):
         cfg.sim.dt = 1.0
     c2 = config.merge(cfg, {"sim": {"dt": 0.0001}, "segments.arm": {"mass": 4.0}})
-    assert (cfg.sim.dt, cfg.segments.arm.mass) == (0.0002, 3.431)  # the original is untouched
+    assert (cfg.sim.dt, cfg.segments.arm.mass) == (0.0005, 3.431)  # the original is untouched
     assert (c2.sim.dt, c2.segments.arm.mass) == (0.0001, 4.0)
     assert isinstance(cfg.timing.onset, tuple) and isinstance(cfg.optimiser.population, int)
     # every key has a unit, and the TOML written back names every section
