@@ -16,14 +16,21 @@ Before JAX's runtime is started, the processes meet on the coordinator's port (`
 process 0 listens there and says every few seconds how many it still waits for, the others knock
 until it answers. A process that is not there within `--init-timeout` seconds ends every waiting
 process with one line and exit code 2 (JAX's own start would wait, then abort the process). Only
-then does process 0 hand the port to JAX's coordination service. With `--distributed` the cluster's
-environment names the processes, and JAX's own start waits for them.
+then does process 0 hand the port to JAX's coordination service. The links stay open for the run (`watch`): a process that
+dies mid-run ends every other within the time its link takes to close, each with one line naming it
+(exit 2). With `--distributed` the cluster's environment names the processes, and JAX's own start
+and heartbeats are all there is.
 """
 
 from __future__ import annotations
 
+import atexit
 import contextlib
+import os
+import select
 import socket
+import sys
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -74,8 +81,9 @@ def _host_port(c: Cluster) -> tuple[str, int]:
     return host, int(port)
 
 
-def _coordinate(c: Cluster, timeout_s: float, log: Callable[[str], None]) -> None:
-    """Process 0: wait on the coordinator's port until every other process has knocked."""
+def _coordinate(c: Cluster, timeout_s: float, log: Callable[[str], None]) -> dict[int, socket.socket]:
+    """Process 0: wait on the coordinator's port until every other process has knocked; the
+    links to them, by process id."""
     host, port = _host_port(c)
     start = time.monotonic()
     try:
@@ -112,17 +120,18 @@ def _coordinate(c: Cluster, timeout_s: float, log: Callable[[str], None]) -> Non
                 conn.close()
         for conn in peers.values():
             conn.sendall(b"go\n")
-        for conn in peers.values():  # the peers close first: the port is free for JAX at once
-            with contextlib.suppress(OSError):
-                conn.recv(8)
-    finally:
+        return peers
+    except BaseException:
         for conn in peers.values():
             conn.close()
+        raise
+    finally:
         srv.close()
 
 
-def _knock(c: Cluster, timeout_s: float, log: Callable[[str], None]) -> None:
-    """A process other than 0: knock at the coordinator's port until it answers "go"."""
+def _knock(c: Cluster, timeout_s: float, log: Callable[[str], None]) -> dict[int, socket.socket]:
+    """A process other than 0: knock at the coordinator's port until it answers "go"; the link to
+    process 0."""
     host, port = _host_port(c)
     start = said = time.monotonic()
     while True:
@@ -135,27 +144,89 @@ def _knock(c: Cluster, timeout_s: float, log: Callable[[str], None]) -> None:
             log(f"waiting for the coordinator (process 0) at {c.coordinator}")
             said = time.monotonic()
         try:
-            with socket.create_connection((host, port), timeout=min(1.0, left)) as conn:
-                conn.sendall(f"swing-mjx {c.process_id}\n".encode())
-                conn.settimeout(max(left, 0.1))
-                if conn.recv(8).startswith(b"go"):
-                    return
+            conn = socket.create_connection((host, port), timeout=min(1.0, left))
+        except OSError:
+            time.sleep(0.2)
+            continue
+        try:
+            conn.sendall(f"swing-mjx {c.process_id}\n".encode())
+            conn.settimeout(max(left, 0.1))
+            if conn.recv(8).startswith(b"go"):
+                return {0: conn}
         except OSError:
             pass
+        conn.close()
         time.sleep(0.2)
 
 
-def rendezvous(c: Cluster, timeout_s: float, log: Callable[[str], None]) -> None:
-    """Every process of an explicit cluster (--coordinator ...) present, or DistributedError."""
+def rendezvous(c: Cluster, timeout_s: float, log: Callable[[str], None]) -> dict[int, socket.socket]:
+    """Every process of an explicit cluster (--coordinator ...) present, or DistributedError; the
+    links between process 0 and each other process, kept for the run (`watch`)."""
     if c.coordinator is None or c.num_processes is None or c.process_id is None or c.num_processes == 1:
+        return {}
+    return (_coordinate if c.process_id == 0 else _knock)(c, timeout_s, log)
+
+
+BYE = b"bye\n"
+
+
+def _keepalive(conn: socket.socket) -> None:
+    """A host that vanishes without closing its sockets is noticed in about 25 s."""
+    conn.setsockopt(socket.SOL_SOCKET, socket.SO_KEEPALIVE, 1)
+    for opt, v in (("TCP_KEEPIDLE", 10), ("TCP_KEEPINTVL", 5), ("TCP_KEEPCNT", 3)):
+        if hasattr(socket, opt):
+            conn.setsockopt(socket.IPPROTO_TCP, getattr(socket, opt), v)
+
+
+def watch(links: dict[int, socket.socket], me: int) -> None:
+    """For the rest of the run: a process whose link closes without saying goodbye has died, so
+    this process says which in one line and exits with code 2 (JAX's collectives would otherwise
+    wait, then abort). Process 0 watches every other process, they watch process 0, so a death
+    anywhere ends every process within the time its link takes to close. A normal exit says
+    goodbye on every link first (atexit)."""
+    if not links:
         return
-    (_coordinate if c.process_id == 0 else _knock)(c, timeout_s, log)
+    for conn in links.values():
+        conn.settimeout(None)
+        _keepalive(conn)
+    done: set[int] = set()
+
+    def bye() -> None:
+        done.update(links)  # from here on, a closing link is ours
+        for conn in links.values():
+            with contextlib.suppress(OSError):
+                conn.sendall(BYE)
+
+    def loop() -> None:
+        while len(done) < len(links):
+            live = [conn for pid, conn in links.items() if pid not in done]
+            ready, _, _ = select.select(live, [], [], 1.0)
+            for conn in ready:
+                pid = next(p for p, x in links.items() if x is conn)
+                try:
+                    data = conn.recv(64)
+                except OSError:
+                    data = b""
+                if data.startswith(BYE) or pid in done:
+                    done.add(pid)
+                    continue
+                who = "the coordinator (process 0)" if pid == 0 else f"process {pid}"
+                print(
+                    f"swing-mjx: error: {who} stopped mid-run (its link to process {me} closed): "
+                    "stopping this process too",
+                    file=sys.stderr,
+                    flush=True,
+                )
+                os._exit(2)
+
+    atexit.register(bye)
+    threading.Thread(target=loop, name="swing-mjx-peers", daemon=True).start()
 
 
 def initialize(c: Cluster, timeout_s: int = 300, log: Callable[[str], None] = print) -> None:
     """Join the cluster (before any other JAX call of the process): meet the other processes within
     `timeout_s`, then start JAX's runtime."""
-    rendezvous(c, timeout_s, log)
+    links = rendezvous(c, timeout_s, log)
     jax.config.update("jax_cpu_collectives_implementation", "gloo")
     try:
         jax.distributed.initialize(
@@ -163,6 +234,7 @@ def initialize(c: Cluster, timeout_s: int = 300, log: Callable[[str], None] = pr
         )
     except (ValueError, TypeError, RuntimeError) as e:
         raise DistributedError(f"joining the cluster: {str(e).splitlines()[0]}") from None
+    watch(links, c.process_id or 0)
 
 
 def writer() -> bool:

@@ -83,3 +83,49 @@ def test_a_peer_that_never_comes_is_one_line_after_the_timeout(pid, words, capsy
     err = capsys.readouterr().err.strip().splitlines()
     assert err[0].startswith("waiting for") and all(line.startswith("waiting for") for line in err[:-1])
     assert err[-1].startswith("swing-mjx: error: --init-timeout:") and words in err[-1]
+
+
+def test_a_peer_that_dies_mid_run_stops_the_others(tmp_path):
+    """Process 1 killed after the run's first generations: process 0 stops within seconds, with
+    one line naming process 1, exit 2 (JAX's collectives would wait, then abort)."""
+    import signal
+    import time
+
+    env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=1")
+    port = _free_port()
+    sets = SETS + ["--set", "optimiser.generations=200"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "swing_mjx",
+        "optimise",
+        "configs/quick.toml",
+        "--out",
+        str(tmp_path / "r"),
+    ] + sets
+    procs = [
+        subprocess.Popen(
+            cmd + ["--coordinator", f"127.0.0.1:{port}", "--num-processes", "2", "--process-id", str(i)],
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for i in range(2)
+    ]
+    try:
+        for line in procs[0].stderr:
+            if line.startswith("gen    2/200"):
+                break
+        procs[1].send_signal(signal.SIGKILL)
+        t0 = time.time()
+        rest = procs[0].stderr.read()
+        procs[0].wait(timeout=60)
+        took = time.time() - t0
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.kill()
+    assert procs[0].returncode == 2 and took < 30
+    last = rest.strip().splitlines()[-1]
+    assert last.startswith("swing-mjx: error: process 1 stopped mid-run")
