@@ -75,19 +75,9 @@ def populations(cfg: config.Config, n: int, sigma: float, seed: int) -> dict[str
 
 def stability(cfg: config.Config) -> dict[str, float]:
     """The first step of `SCAN` on which the config's own swing goes non-finite, per integrator."""
-    genes = controls.from_config(controls.Timing, cfg.timing)
-    out = {}
-    for integrator in ("euler", "rk4"):
-        out[integrator] = float("inf")
-        for dt in SCAN:
-            c = config.merge(cfg, {"sim": {"integrator": integrator, "dt": dt}})
-            native._quiet[0] = True
-            rows, _, _ = native.trajectory(model.build(c), c, genes, c.sim.n_steps)
-            native._quiet[0] = False
-            if not np.isfinite(rows).all():
-                out[integrator] = dt
-                break
-    return out
+    return {
+        i: next((dt for dt in SCAN if native.diverges(cfg, i, dt)), float("inf")) for i in ("euler", "rk4")
+    }
 
 
 def top(f: np.ndarray, k: int = 10) -> set[int]:

@@ -37,7 +37,6 @@ class Swing:
     t: np.ndarray  # (n,) s
     toe: np.ndarray  # (n,) cm, toe-up +
     lead: np.ndarray  # (n,) cm, lead +, lag -
-    plane: np.ndarray  # (n,) deg
     q_arm: np.ndarray  # (n,) deg
     qd: np.ndarray  # (n, 4) rad/s
     t_impact: float
@@ -295,7 +294,6 @@ def swing_of(rows: np.ndarray, report: dict, onset: np.ndarray, roll_deg: float)
         t=r[:, COL["t"]],
         toe=100 * r[:, COL["toe"]],
         lead=100 * r[:, COL["lead"]],
-        plane=r[:, COL["plane"]],
         q_arm=r[:, COL["q_arm"]],
         qd=r[:, COL["qd_torso"] : COL["qd_wrist"] + 1],
         t_impact=float(t_imp),
@@ -328,13 +326,19 @@ def report(
     return {"checks": res, "checks_passed": f"{sum(c['pass'] for c in res.values())}/{len(res)}"}
 
 
+MISSING = 100.0  # the shortfall of a value that could not be measured
+
+
+def shortfall_of(v: float | None, lo: float, hi: float, scale: float) -> float:
+    """How far `v` lies outside [lo, hi], in `scale` units (0 = inside; no value: `MISSING`)."""
+    if v is None or not math.isfinite(v):
+        return MISSING
+    return max(lo - v, 0.0, v - hi) / scale
+
+
 def shortfall(res: dict[str, dict]) -> dict[str, float]:
-    """Each check's shortfall in its scale (0 = met; a missing value counts 100)."""
-    out = {}
-    for c in CHECKS:
-        v = res[c.name]["value"]
-        out[c.name] = 100.0 if v is None or not math.isfinite(v) else max(c.lo - v, 0.0, v - c.hi) / c.scale
-    return out
+    """Each check's shortfall in its scale."""
+    return {c.name: shortfall_of(res[c.name]["value"], c.lo, c.hi, c.scale) for c in CHECKS}
 
 
 def score(res: dict[str, dict]) -> float:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import io
 import json
 import sys
 from pathlib import Path
@@ -54,16 +55,14 @@ def skeleton_points(built, qpos: np.ndarray) -> np.ndarray:
 
 
 def _native_swing(
-    prob: run.Problem, genes, integrator: str, dt: float
-) -> tuple[dict, float, tuple, model.Built]:
-    """One member on MuJoCo's C engine at a given step: its report, fitness, (rows, qpos, qvel) and
-    the model it ran on."""
-    rcfg = config.merge(prob.cfg, {"sim": {"integrator": integrator, "dt": dt}})
-    rb = model.build(rcfg)
+    prob: run.Problem, genes, rcfg: config.Config, rb: model.Built
+) -> tuple[dict, float, tuple]:
+    """One member on MuJoCo's C engine with the model `rb` of config `rcfg`: its report, fitness
+    and (rows, qpos, qvel)."""
     rows, qpos, qvel = native.trajectory(rb, rcfg, genes, rcfg.sim.n_steps)
     s = _rows_summary(rows, simulate.GeometryParams.from_built(rb), prob.ref)
     rep, f = run.summary_report(prob.objective, prob.cfg.penalty, s, jnp.asarray(rb.ball))
-    return rep, f, (rows, qpos, qvel), rb
+    return rep, f, (rows, qpos, qvel)
 
 
 def analyse(
@@ -77,12 +76,14 @@ def analyse(
     sound report."""
     sim = prob.cfg.sim
     genes = controls.unravel(prob.objective.controls, np.asarray(x))
-    srep, sf, _, _ = _native_swing(prob, genes, sim.integrator, sim.dt)
+    srep, sf, _ = _native_swing(prob, genes, prob.cfg, prob.setup.built)  # the search's own model
     _log(
         f"re-simulating the swing on MuJoCo's C engine ({sim.report_integrator}, dt {1000 * sim.report_dt:g} ms) "
         "for the report ..."
     )
-    rep, _, traj, rb = _native_swing(prob, genes, sim.report_integrator, sim.report_dt)
+    rcfg = config.merge(prob.cfg, {"sim": {"integrator": sim.report_integrator, "dt": sim.report_dt}})
+    rb = model.build(rcfg)
+    rep, _, traj = _native_swing(prob, genes, rcfg, rb)
     rows, qpos, qvel = traj
     search = {"integrator": sim.integrator, "dt_s": sim.dt, "status": srep["status"]}
     search["fitness"] = sf if search_f is None else search_f
@@ -284,8 +285,7 @@ def finished_run(cmd: str, run_dir: Path, as_json: bool) -> int:
         if kind == "sweep":
             text = (run_dir / "sweep.csv").read_text()
             if as_json:
-                with open(run_dir / "sweep.csv", newline="") as f:
-                    rows = [{k: _number(v) for k, v in r.items()} for r in csv.DictReader(f)]
+                rows = [{k: _number(v) for k, v in r.items()} for r in csv.DictReader(io.StringIO(text))]
                 print(report.to_json({"kind": "sweep", "rows": rows}))
             else:
                 print(text, end="")

@@ -21,7 +21,7 @@ import numpy as np
 from . import config, controls, model, muscles, outcomes, simulate
 from .names import PAPER_OFFSET
 
-_quiet = [False]  # check_steps reads the instability itself and says it in one line
+_quiet = [False]  # `diverges` reads the instability itself; its caller says it in one line
 
 
 def _warn(msg: str) -> None:
@@ -172,24 +172,30 @@ def population_rollout(
     return state, n_steps
 
 
+def diverges(cfg: config.Config, integrator: str, dt: float) -> bool:
+    """Whether the config's own swing goes non-finite on the C engine at this step (MuJoCo's
+    warning about it is held back: the caller says it in its own words)."""
+    c = config.merge(cfg, {"sim": {"integrator": integrator, "dt": dt}})
+    genes = controls.from_config(controls.Timing, c.timing)
+    _quiet[0] = True
+    try:
+        rows, _, _ = trajectory(model.build(c), c, genes, c.sim.n_steps)
+    finally:
+        _quiet[0] = False
+    return not np.isfinite(rows).all()
+
+
 def check_steps(cfg: config.Config) -> None:
-    """Before a long run: the config's own swing on the C engine at the search's step (`sim.dt`,
+    """Before a long run: the config's own swing at the search's step (`sim.dt`,
     `sim.integrator`) and at the report's (`sim.report_dt`, `sim.report_integrator`); a step on
     which it goes non-finite is refused in one line naming its key (a step past the stability of
     the shaft's highest bending mode, about 1000 rad/s for the R shaft)."""
-    genes = controls.from_config(controls.Timing, cfg.timing)
     sim = cfg.sim
     for key, integrator, dt in (
         ("sim.dt", sim.integrator, sim.dt),
         ("sim.report_dt", sim.report_integrator, sim.report_dt),
     ):
-        c = config.merge(cfg, {"sim": {"integrator": integrator, "dt": dt}})
-        _quiet[0] = True
-        try:
-            rows, _, _ = trajectory(model.build(c), c, genes, c.sim.n_steps)
-        finally:
-            _quiet[0] = False
-        if not np.isfinite(rows).all():
+        if diverges(cfg, integrator, dt):
             raise config.ConfigError(
                 f"config key '{key}': the config's own swing diverges at this step ({integrator}, "
                 f"{1000 * dt:g} ms): the shaft's bending needs a smaller step"

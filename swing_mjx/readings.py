@@ -55,11 +55,7 @@ def measures(result: dict) -> dict[str, float]:
 
 def shortfalls(m: dict[str, float]) -> dict[str, float]:
     """Each target's shortfall in scale units (0 = met; a missing value counts 100)."""
-    out = {}
-    for t in TARGETS:
-        v = m[t.name]
-        out[t.name] = 100.0 if not np.isfinite(v) else max(t.lo - v, 0.0, v - t.hi) / t.scale
-    return out
+    return {t.name: checks.shortfall_of(m[t.name], t.lo, t.hi, t.scale) for t in TARGETS}
 
 
 def score(m: dict[str, float]) -> float:

@@ -55,7 +55,6 @@ def _paper_like(**over) -> checks.Swing:
         t=t,
         toe=toe,
         lead=lead,
-        plane=np.full_like(t, 150.0),
         q_arm=-5.0 * np.sin(np.pi * t / 0.3),
         qd=qd,
         t_impact=T_IMP,

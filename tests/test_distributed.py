@@ -21,24 +21,29 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def test_two_processes_give_the_one_process_result(tiny_cli_run, tmp_path):
-    rc, one, _, _ = tiny_cli_run  # one process with two host devices (conftest)
-    assert rc == 0
-    # two processes with one device each: the same two shards of the population
-    two = tmp_path / "two"
+def _two_processes(cmd: list[str], stdout) -> list[subprocess.Popen]:
+    """`cmd` as processes 0 and 1 of a two-process run on localhost, one host device each."""
     env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=1")
     port = _free_port()
-    cmd = [sys.executable, "-m", "swing_mjx", "optimise", "configs/quick.toml", "--out", str(two)] + SETS
-    procs = [
+    return [
         subprocess.Popen(
             cmd + ["--coordinator", f"127.0.0.1:{port}", "--num-processes", "2", "--process-id", str(i)],
             env=env,
-            stdout=subprocess.PIPE,
+            stdout=stdout,
             stderr=subprocess.PIPE,
             text=True,
         )
         for i in range(2)
     ]
+
+
+def test_two_processes_give_the_one_process_result(tiny_cli_run, tmp_path):
+    rc, one, _, _ = tiny_cli_run  # one process with two host devices (conftest)
+    assert rc == 0
+    # two processes with one device each: the same two shards of the population
+    two = tmp_path / "two"
+    cmd = [sys.executable, "-m", "swing_mjx", "optimise", "configs/quick.toml", "--out", str(two)] + SETS
+    procs = _two_processes(cmd, subprocess.PIPE)
     outs = [p.communicate(timeout=900) for p in procs]
     for p, (_, err) in zip(procs, outs):
         assert p.returncode == 0, err[-2000:]
@@ -91,8 +96,6 @@ def test_a_peer_that_dies_mid_run_stops_the_others(tmp_path):
     import signal
     import time
 
-    env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=1")
-    port = _free_port()
     sets = SETS + ["--set", "optimiser.generations=200"]
     cmd = [
         sys.executable,
@@ -103,16 +106,7 @@ def test_a_peer_that_dies_mid_run_stops_the_others(tmp_path):
         "--out",
         str(tmp_path / "r"),
     ] + sets
-    procs = [
-        subprocess.Popen(
-            cmd + ["--coordinator", f"127.0.0.1:{port}", "--num-processes", "2", "--process-id", str(i)],
-            env=env,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.PIPE,
-            text=True,
-        )
-        for i in range(2)
-    ]
+    procs = _two_processes(cmd, subprocess.DEVNULL)
     try:
         for line in procs[0].stderr:
             if line.startswith("gen    2/200"):
