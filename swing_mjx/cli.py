@@ -185,13 +185,14 @@ def _checked(args: argparse.Namespace):
     """The validated config of a command, and its run directory claimed (locked) where it has one."""
     import jax
 
-    from . import config, distributed, geometry, kinematics, native, objectives, run, rundir
+    from . import config, distributed, geometry, kinematics, native, objectives, run, rundir, strategies
 
     cfg = config.load(args.config, args.set)
     geometry.derive(cfg.geometry, cfg.segments, cfg.initial.q_deg)
     if args.cmd == "validate":
         cfg = config.merge(cfg, {"optimiser": {"objective": "validate"}})
     obj = objectives.get(cfg.optimiser.objective)
+    strategies.get(cfg.optimiser.strategy)
     if args.cmd in ("optimise", "validate") and obj.uses_golfer:
         kinematics.from_config(cfg.golfer)
     if args.cmd in ("optimise", "validate", "sweep"):

@@ -107,6 +107,9 @@ class Muscle:
 @dataclass(frozen=True)
 class Muscles:
     eccentric_max: float = _f(1.5, "x Tm", lambda v: v >= 1.0)
+    # the eccentric branch's shape below eccentric_max: the van Soest & Bobbert-like hyperbola, or
+    # eq. 3 as printed (singular at -omega_max/Gamma) clipped at eccentric_max (muscles.py)
+    eccentric_form: str = _f("hyperbola", "hyperbola/printed", _one_of("hyperbola", "printed"))
     torso: Muscle = _sub(lambda: Muscle(200.0, 0.020, 0.040, 30.0, 3.0))
     shoulder: Muscle = _sub(lambda: Muscle(160.0, 0.020, 0.040, 30.0, 3.0))
     arm: Muscle = _sub(lambda: Muscle(60.0, 0.020, 0.040, 60.0, 3.0))
@@ -160,6 +163,9 @@ class Shaft:
     flex_cpm: tuple[float, ...] = _f([220.0, 235.0, 250.0, 265.0, 280.0], "cycles/min", _all_pos)
     butt_tip_ratio: float = _f(3.5, "-", lambda v: v >= 1.0)
     damping_ratio: float = _f(0.03, "-", _nonneg)
+    # how much of the butt the fitter's clamp holds when the cpm is measured (shaft.py); the model
+    # itself is clamped over its rigid Club_Proximal (0.30 m), so 0.30 is no correction
+    clamp_length: float = _f(0.30, "m", _pos)
 
 
 @dataclass(frozen=True)
@@ -227,6 +233,8 @@ class Penalty:
 @dataclass(frozen=True)
 class Optimiser:
     objective: str = _f("speed", "a name in objectives.OBJECTIVES")
+    strategy: str = _f("ga", "a name in strategies.STRATEGIES")
+    cma_sigma0: float = _f(0.3, "fraction of each variable's range (cmaes)", lambda v: 0 < v <= 1)
     population: int = _f(512, "-", lambda v: v >= 4)
     generations: int = _f(100, "-", lambda v: v >= 1)
     elite: int = _f(4, "-", _nonneg)

@@ -16,7 +16,12 @@ meets eq. 3 with the same value and slope at `omega = 0` and rises to `eccentric
 
     T_new = T [e - (e - 1) b / (b - omega)],   b = (e - 1) omega_max / (1 + Gamma),
 
-so every generator's output lies in `[0, eccentric_max * Tm]`. Works on numpy or JAX arrays.
+so every generator's output lies in `[0, eccentric_max * Tm]`. The paper leaves this branch open
+(issue 17 item 5 tests it): `muscles.eccentric_form = "printed"` keeps eq. 3 as printed for
+`omega < 0` too, clipped at `eccentric_max` (and held there past the singularity), so a large cap
+(10) is "eq. 3 up to near its singularity"; `eccentric_max = 1` is no eccentric gain in either form.
+The form is a traced 0/1 number (`eccentric_printed`), so a sweep over it is a `vmap`. Works on
+numpy or JAX arrays.
 """
 
 from __future__ import annotations
@@ -42,6 +47,7 @@ class MuscleParams:
     omega_max: jax.Array
     gamma: jax.Array
     eccentric_max: jax.Array
+    eccentric_printed: jax.Array  # 1.0: eq. 3 as printed below omega = 0; 0.0: the hyperbola
 
     @staticmethod
     def from_config(mus: config.Muscles) -> MuscleParams:
@@ -55,6 +61,7 @@ class MuscleParams:
             omega_max=col("omega_max"),
             gamma=col("gamma"),
             eccentric_max=jnp.asarray(mus.eccentric_max, dtype=float),
+            eccentric_printed=jnp.asarray(float(mus.eccentric_form == "printed")),
         )
 
 
@@ -66,18 +73,23 @@ def activation(t, onset, duration, tau_act, tau_deact, xp=jnp):
     return xp.where(t >= onset, xp.maximum(a, 0.0), 0.0)
 
 
-def force_velocity(omega, omega_max, gamma, eccentric_max, xp=jnp):
+def force_velocity(omega, omega_max, gamma, eccentric_max, printed=0.0, xp=jnp):
     """Eq. 3 with the bounded eccentric branch (module docstring); a factor in [0, eccentric_max]."""
     conc = xp.maximum((omega_max - omega) / (omega_max + gamma * xp.maximum(omega, 0.0)), 0.0)
+    neg = xp.minimum(omega, 0.0)
     b = (eccentric_max - 1.0) * omega_max / (1.0 + gamma)
-    ecc = eccentric_max - (eccentric_max - 1.0) * b / (b - xp.minimum(omega, 0.0))
+    den = b - neg  # 0 only where omega >= 0 and there is no eccentric gain: never selected
+    hyper = eccentric_max - (eccentric_max - 1.0) * b / xp.where(den > 0.0, den, 1.0)
+    den3 = omega_max + gamma * neg  # eq. 3's denominator, 0 at the singularity
+    eq3 = xp.where(den3 > 0.0, (omega_max - neg) / xp.where(den3 > 0.0, den3, 1.0), eccentric_max)
+    ecc = xp.where(printed > 0.5, xp.minimum(eq3, eccentric_max), hyper)
     return xp.where(omega >= 0.0, conc, ecc)
 
 
 def torque(t, omega, onset, duration, p: MuscleParams, tm_scale=1.0, omega_scale=1.0, xp=jnp):
     """Torques (N m) of the four generators at time `t` given joint speeds `omega` (rad/s)."""
     a = activation(t, onset, duration, p.tau_act, p.tau_deact, xp)
-    fv = force_velocity(omega, p.omega_max * omega_scale, p.gamma, p.eccentric_max, xp)
+    fv = force_velocity(omega, p.omega_max * omega_scale, p.gamma, p.eccentric_max, p.eccentric_printed, xp)
     return p.tm * tm_scale * a * fv
 
 

@@ -3,7 +3,8 @@
 A `Problem` binds the registered objective (objectives.py: the paper's speed run, sec. 2.6, or its
 validation run, sec. 2.5) to the simulation setup: its genes, bounds and golfer reference.
 `evaluate(prob, x, base)` scores a whole population (vectors `x`, one row per member); callers
-`jit` it with the problem static. `optimise` runs the GA generation by generation (one compiled
+`jit` it with the problem static. `optimise` runs the search strategy (strategies.py: the paper's
+GA by default) generation by generation (one compiled
 step), prints one line per generation, checkpoints atomically every N generations and can resume
 from a checkpoint to the same result as an uninterrupted run (each generation's key is
 `fold_in(seed, generation)`).
@@ -22,6 +23,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import jax
 import jax.numpy as jnp
@@ -38,6 +40,7 @@ from . import (
     optimiser,
     report,
     simulate,
+    strategies,
 )
 
 
@@ -133,17 +136,8 @@ trajectory_jit = jax.jit(simulate.trajectory, static_argnums=0)
 
 
 def ga_params(prob: Problem) -> optimiser.GAParams:
-    opt = prob.cfg.optimiser
-    return optimiser.GAParams(
-        lo=jnp.asarray(prob.lo),
-        hi=jnp.asarray(prob.hi),
-        crossover_rate=jnp.asarray(opt.crossover_rate),
-        mutation_rate=jnp.asarray(opt.mutation_rate),
-        mutation_decay=jnp.asarray(opt.mutation_decay),
-        generations=jnp.asarray(float(opt.generations)),
-        elite=int(opt.elite),
-        tournament=int(opt.tournament),
-    )
+    """The paper's GA's parameters for this problem (the geometry search and the bench use the GA)."""
+    return strategies.STRATEGIES["ga"].make_params(prob.cfg.optimiser, prob.lo, prob.hi)
 
 
 def population_sharding(pop: int, devices: int = 0):
@@ -157,12 +151,14 @@ def population_sharding(pop: int, devices: int = 0):
 
 
 def make_steps(prob: Problem) -> tuple[Callable, Callable]:
-    """The GA's first evaluation and its generation step: `first(key, base)`, `step(key, state,
-    base)`. Both end in the same jit-compiled evaluate-and-tell (the simulation compiles once);
-    drawing the first population and asking for the next are small functions of their own."""
+    """The strategy's (`optimiser.strategy`) first evaluation and its generation step:
+    `first(key, base)`, `step(key, state, base)`. Both end in the same jit-compiled
+    evaluate-and-tell (the simulation compiles once); drawing the first population and asking for
+    the next are small functions of their own."""
     opt = prob.cfg.optimiser
     pop = int(opt.population)
-    gp = ga_params(prob)
+    strat = strategies.get(opt.strategy)
+    gp = strat.make_params(opt, prob.lo, prob.hi)
     scored = batch_evaluate(prob, pop, opt.devices)
     sh = population_sharding(pop, opt.devices)
     # results replicated to every device: every process (distributed.py) holds the whole GA state
@@ -171,10 +167,10 @@ def make_steps(prob: Problem) -> tuple[Callable, Callable]:
     @functools.partial(jax.jit, out_shardings=rep)
     def evaluate_tell(st, x, base):
         f, pen, gx = scored(x, base)
-        return optimiser.tell(st, x, f), f, pen, gx
+        return strat.tell(st, x, f, gp), f, pen, gx
 
-    init = jax.jit(lambda key: optimiser.init(key, gp, pop), out_shardings=rep)
-    ask = jax.jit(lambda key, st: optimiser.ask(key, st, gp), out_shardings=rep)
+    init = jax.jit(lambda key: strat.init(key, gp, pop), out_shardings=rep)
+    ask = jax.jit(lambda key, st: strat.ask(key, st, gp), out_shardings=rep)
 
     def first(key, base):
         st = init(key)
@@ -246,9 +242,7 @@ RESUMABLE_KEYS = (
 )
 
 
-def _save_checkpoint(
-    path: Path, state: optimiser.GAState, hist: list[list[float]], cfg: config.Config
-) -> None:
+def _save_checkpoint(path: Path, state, hist: list[list[float]], cfg: config.Config) -> None:
     def w(tmp: Path) -> None:
         with open(tmp, "wb") as f:
             np.savez(
@@ -261,13 +255,14 @@ def _save_checkpoint(
     _write_atomic(path, w)
 
 
-def load_checkpoint(path: Path, cfg: config.Config) -> tuple[optimiser.GAState, list[list[float]]]:
-    """The GA state and history saved at `path`, verified against the run's config: readable,
+def load_checkpoint(path: Path, cfg: config.Config) -> tuple[Any, list[list[float]]]:
+    """The strategy's state and history saved at `path`, verified against the run's config: readable,
     every field present with the population's shape, finite members within the bounds, a finite
     best at least the stored generation's best, at most `optimiser.generations` + 1 generations run, the
     history one row per generation, and the config it was saved under equal to `cfg` except for
     `RESUMABLE_KEYS`. Raises CheckpointError naming what differs."""
-    names = [f.name for f in dataclasses.fields(optimiser.GAState)] + ["hist", "config"]
+    strat = strategies.get(cfg.optimiser.strategy)
+    names = [f.name for f in dataclasses.fields(strat.state_type)] + ["hist", "config"]
     try:
         with np.load(path, allow_pickle=False) as z:
             missing = [k for k in names if k not in z.files]
@@ -292,7 +287,7 @@ def load_checkpoint(path: Path, cfg: config.Config) -> tuple[optimiser.GAState, 
     obj = objectives.get(cfg.optimiser.objective)
     lo, hi = controls.bounds(obj.controls, cfg.optimiser)
     p, n = int(cfg.optimiser.population), len(lo)
-    shapes = {"pop": (p, n), "fit": (p,), "best_x": (n,), "best_f": (), "gen": ()}
+    shapes = strat.shapes(p, n)
     for k, shape in shapes.items():
         if a[k].shape != shape:
             raise bad(f"'{k}' has shape {a[k].shape}, this run needs {shape}")
@@ -312,11 +307,14 @@ def load_checkpoint(path: Path, cfg: config.Config) -> tuple[optimiser.GAState, 
         raise bad(
             f"history has shape {hist.shape}, {int(gen)} generations need ({int(gen)}, {len(HIST_COLS)})"
         )
-    state = optimiser.GAState(**{k: jnp.asarray(a[k]) for k in shapes})
+    for k in set(shapes) - {"pop", "fit", "best_x", "best_f", "gen"}:
+        if not np.all(np.isfinite(a[k])):
+            raise bad(f"'{k}' holds non-finite values")
+    state = strat.state_type(**{k: jnp.asarray(a[k]) for k in shapes})
     return state, [list(r) for r in hist]
 
 
-def _history_row(g: int, state: optimiser.GAState, f, pen, gx, elapsed: float) -> list[float]:
+def _history_row(g: int, state, f, pen, gx, elapsed: float) -> list[float]:
     f = np.asarray(f)
     ok = f > objectives.WORST / 2
     i = int(np.argmax(f))

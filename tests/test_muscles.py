@@ -1,9 +1,10 @@
 """Muscle law (Table 1, eqs. 1-3) on values checked by hand."""
 
+import jax
 import numpy as np
 import pytest
 
-from swing_mjx import muscles
+from swing_mjx import config, muscles
 
 TA, TD = 0.02, 0.04
 
@@ -52,3 +53,33 @@ def test_torque_scales(cfg):
     assert np.allclose(half, full / 2)
     slow = muscles.torque(1.0, np.full(4, 15.0), on, dur, p, omega_scale=2.0, xp=np)
     assert slow[0] == pytest.approx(200 * (60 - 15) / (60 + 45), rel=1e-6)
+
+
+def test_force_velocity_printed_and_no_gain():
+    """Eq. 3 as printed below omega = 0 (muscles.eccentric_form = "printed"), clipped at the cap and
+    held there past its singularity at -omega_max/Gamma; a cap of 1 is no eccentric gain."""
+    wm, g = 30.0, 3.0
+
+    def fv(w, e, printed):
+        return float(muscles.force_velocity(w, wm, g, e, printed, xp=np))
+
+    assert fv(-2.0, 1.5, 1.0) == pytest.approx(32.0 / 24.0)
+    assert fv(-5.0, 1.5, 1.0) == pytest.approx(1.5)  # 35/15 = 2.33, capped
+    assert fv(-9.0, 10.0, 1.0) == pytest.approx(10.0)  # 39/3 = 13, capped
+    assert fv(-8.0, 10.0, 1.0) == pytest.approx(38.0 / 6.0)
+    assert fv(-50.0, 10.0, 1.0) == pytest.approx(10.0)  # past the singularity
+    assert fv(10.0, 10.0, 1.0) == pytest.approx(fv(10.0, 1.5, 0.0))  # concentric unchanged
+    w = np.linspace(-200, 100, 3001)
+    for printed in (0.0, 1.0):
+        f = muscles.force_velocity(w, wm, g, 1.0, printed, xp=np)
+        assert np.all(np.isfinite(f)) and np.allclose(f[w < 0], 1.0)
+    grad = jax.grad(lambda x: muscles.force_velocity(x, wm, g, 1.0, 0.0))(0.0)
+    assert np.isfinite(grad)
+
+
+def test_eccentric_form_from_config():
+    p = muscles.MuscleParams.from_config(config.load(overrides=["muscles.eccentric_form='printed'"]).muscles)
+    assert float(p.eccentric_printed) == 1.0
+    assert float(muscles.MuscleParams.from_config(config.load().muscles).eccentric_printed) == 0.0
+    with pytest.raises(config.ConfigError, match="eccentric_form"):
+        config.load(overrides=["muscles.eccentric_form='cubic'"])

@@ -452,3 +452,17 @@ def test_a_converged_search_stops_and_its_resume_has_nothing_left(tiny, tmp_path
     off = run.make_problem(cfg, prob.setup)
     full = run.optimise(off, tmp_path / "r", resume=True, step_fns=steps, log=lines.append)
     assert [int(g) for g in full["history"][:, 0]] == list(range(5))
+
+
+def test_cmaes_run_resumes_to_the_uninterrupted_result(tmp_path):
+    """The CMA-ES state (mean, step, covariance, paths) checkpoints and resumes like the GA's."""
+    cfg = config.load("configs/quick.toml", TINY + ["optimiser.strategy='cmaes'"])
+    prob = run.make_problem(cfg)
+    steps = run.make_steps(prob)
+    a = run.optimise(prob, tmp_path / "a", step_fns=steps, log=lambda s: None)
+    run.optimise(prob, tmp_path / "c", step_fns=steps, log=lambda s: None, stop_after=2)
+    c = run.optimise(prob, tmp_path / "c", resume=True, step_fns=steps, log=lambda s: None)
+    assert np.array_equal(a["best_x"], c["best_x"]) and a["best_f"] == c["best_f"]
+    assert np.array_equal(np.asarray(a["state"].cov), np.asarray(c["state"].cov))
+    assert float(a["state"].sigma) != cfg.optimiser.cma_sigma0  # the step adapted
+    assert np.all(np.diff(a["history"][:, 1]) >= 0)

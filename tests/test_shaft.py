@@ -93,3 +93,22 @@ def test_run_sweep_writes_the_table_and_figures(tmp_path):
     assert saved.sweep.flexes == ("R", "X") and saved.optimiser.population == 8
     for name in ("sweep_deflections.png", "sweep_vs_cpm.png"):
         assert (tmp_path / name).exists()
+
+
+def test_clamp_correction():
+    """A fitter's 13 cm clamp against the model's rigid 30 cm butt: by hand for a uniform shaft
+    (C(c) = (L - c)^3 / 3 with a tip load at L), none at the model's own clamp, and one clear line
+    for a clamp longer than the rigid butt."""
+    base = config.load()
+    seg = base.segments
+    tip = 0.9 + seg.club_distal.cm[2]
+    uniform = config.load(overrides=["shaft.clamp_length=0.13", "shaft.butt_tip_ratio=1.0"]).shaft
+    assert shaft.clamp_factor(uniform, seg) == pytest.approx(((tip - 0.13) / (tip - 0.30)) ** 1.5, rel=1e-5)
+    assert shaft.clamp_factor(base.shaft, seg) == 1.0
+    fitter = config.load(overrides=["shaft.clamp_length=0.13"]).shaft
+    k13, _, f13 = shaft.calibrate(fitter, seg)
+    k30, _, f30 = shaft.calibrate(base.shaft, seg)
+    assert f13 == pytest.approx(250.0 * shaft.clamp_factor(fitter, seg), rel=1e-9)
+    assert np.allclose(k13 / k30, (f13 / f30) ** 2)  # stiffness as the frequency squared
+    with pytest.raises(config.ConfigError, match="clamp_length"):
+        shaft.calibrate(config.load(overrides=["shaft.clamp_length=0.4"]).shaft, seg)
