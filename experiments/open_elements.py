@@ -87,7 +87,7 @@ def row(name: str, sets: list[str], res: dict) -> dict:
     out["gx_mps"], out["gy_mps"], out["gz_mps"] = (m.get("gx_mps"), m.get("gy_mps"), m.get("gz_mps"))
     out.update({k: m.get(k) for k in CHECK_COLUMNS})
     out["checks_passed"] = rep.get("checks_passed")
-    out["penalties_mps"] = m.get("penalties_mps")
+    out["penalty_mps"] = m.get("penalty_mps")
     out["score"] = readings.score(m)
     out.update({f"gx_from_{k}": v for k, v in shares.items()})
     out.update({f"penalty_{k}": v for k, v in rep.get("penalties", {}).items()})

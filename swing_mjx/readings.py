@@ -91,7 +91,8 @@ def optimise_readings(
     log: Callable[[str], None] = print,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Best member (R, n) and fitness (R,) of each of R readings (`geo` with leading R) after
-    `generations` generations of the GA, run side by side (one compiled evaluation)."""
+    `generations` generations of the paper's GA (whatever `optimiser.strategy` says: the readings
+    are compared under the paper's search), run side by side (one compiled evaluation)."""
     gp = run.ga_params(prob)
     n_read = jax.tree_util.tree_leaves(geo)[0].shape[0]
     base = dataclasses.replace(simulate.broadcast(prob.default_params, n_read), geometry=geo)
