@@ -46,6 +46,8 @@ VARIANTS = {
     "damping_0.01": ["shaft.damping_ratio=0.01"],
     "damping_0.10": ["shaft.damping_ratio=0.10"],
     "ranges_none": ["penalty.range_per_deg=0.0"],
+    # not an open element: issue 17 item 4's test of a reading, the paper's onsets held
+    "onsets_paper": ["optimiser.onset_fixed=[0.0,0.07,0.17,0.16]"],
 }
 
 CHECK_COLUMNS = (
@@ -108,15 +110,16 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     for name in a.only or VARIANTS:
         sets = BASES[a.base] + VARIANTS[name]
-        res = run_variant(a.config, a.out / f"{a.base}_{name}", sets, a.pop, a.gens, a.seed)
-        rows.append(row(name, VARIANTS[name], res))
+        tag = f"{a.base}_{name}" + ("" if a.seed == 17 else f"_s{a.seed}")
+        res = run_variant(a.config, a.out / tag, sets, a.pop, a.gens, a.seed)
+        rows.append(row(name, VARIANTS[name], res) | {"seed": a.seed})
         r = rows[-1]
         print(
             f"{a.base:10s} {name:22s} Gx {r['gx_mps']:6.2f} Gy {r['gy_mps']:6.2f} Gz {r['gz_mps']:6.2f} "
             f"checks {r['checks_passed']} score {r['score']:.1f}",
             flush=True,
         )
-    path = a.csv or a.out / f"open_elements_{a.base}.csv"
+    path = a.csv or a.out / f"open_elements_{a.base}_s{a.seed}.csv"
     keys = list(dict.fromkeys(k for r in rows for k in r))
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, keys)

@@ -64,7 +64,8 @@ def _constants(n: int, mu: int):
 
 
 def _to_box(x, p: CMAParams):
-    return (x - p.lo) / (p.hi - p.lo)
+    span = p.hi - p.lo  # 0 for a variable held fixed (optimiser.onset_fixed): the box's centre
+    return jnp.where(span > 0, (x - p.lo) / jnp.where(span > 0, span, 1.0), 0.5)
 
 
 def _from_box(u, p: CMAParams):

@@ -249,6 +249,9 @@ class Optimiser:
     plateau_generations: int = _f(20, "generations", _nonneg)
     plateau_tolerance: float = _f(0.01, "fitness units", _nonneg)
     onset_bounds: tuple[float, float] = _f([0.0, 0.25], "s")
+    # the four onsets held fixed (torso, shoulder, arm, wrist; [] = searched): the paper's optimum
+    # has 0, 0.07, 0.17, 0.16 s (issue 17 item 4's test of a reading)
+    onset_fixed: tuple[float, ...] = _f([], "s", lambda v: len(v) in (0, 4) and all(x >= 0 for x in v))
     duration_bounds: tuple[float, float] = _f([0.0, 0.40], "s")
     tm_scale_bounds: tuple[float, float] = _f([0.7, 1.3], "-")
     omega_scale_bounds: tuple[float, float] = _f([0.7, 1.3], "-")
@@ -356,7 +359,7 @@ def _coerce(key: str, value: Any, default: Any) -> Any:
             if not all(isinstance(x, str) for x in value):
                 raise bad("expected a list of strings")
             return tuple(value)
-        if len(value) != len(default):
+        if default and len(value) != len(default):  # an empty default: a list of any length
             raise bad(f"expected a list of {len(default)} numbers")
         return tuple(_coerce(key, x, 0.0) for x in value)
     raise bad("unsupported type")

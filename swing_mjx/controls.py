@@ -60,10 +60,15 @@ def names(cls: type) -> tuple[str, ...]:
 
 
 def bounds(cls: type, opt: config.Optimiser) -> tuple[np.ndarray, np.ndarray]:
-    """Lower and upper bound of each gene, from the optimiser section."""
+    """Lower and upper bound of each gene, from the optimiser section (`onset_fixed`: the onsets'
+    bounds collapse to those values, so every strategy holds them)."""
     lo: list[float] = []
     hi: list[float] = []
     for f in dataclasses.fields(cls):
+        if f.metadata["bounds"] == "onset_bounds" and len(opt.onset_fixed):
+            lo += list(opt.onset_fixed)
+            hi += list(opt.onset_fixed)
+            continue
         b = getattr(opt, f.metadata["bounds"])
         lo += [b[0]] * f.metadata["size"]
         hi += [b[1]] * f.metadata["size"]

@@ -73,3 +73,27 @@ def test_registry_names_and_one_line_for_an_unknown_strategy():
     for s in strategies.STRATEGIES.values():
         fields = {f for f in s.state_type.__dataclass_fields__}
         assert fields == set(s.shapes(8, 3))
+
+
+def test_fixed_onsets_are_held_by_both_strategies():
+    """optimiser.onset_fixed collapses the onsets' bounds: the GA and CMA-ES never move them."""
+    from swing_mjx import controls, objectives
+
+    cfg = config.load(overrides=["optimiser.onset_fixed=[0.0, 0.07, 0.17, 0.16]", "optimiser.population=16"])
+    obj = objectives.get("speed")
+    lo, hi = controls.bounds(obj.controls, cfg.optimiser)
+    on = controls.unravel(obj.controls, np.stack([lo, hi])).onset
+    assert np.allclose(on, [[0.0, 0.07, 0.17, 0.16]] * 2)
+    free = hi > lo
+    for name in ("ga", "cmaes"):
+        st = strategies.get(name)
+        p = st.make_params(cfg.optimiser, jnp.asarray(lo), jnp.asarray(hi))
+        s = st.init(jax.random.PRNGKey(0), p, 16)
+        f = lambda x: -jnp.sum((x - jnp.asarray(hi)) ** 2, axis=1)  # noqa: E731
+        s = st.tell(s, s.pop, f(s.pop), p)
+        for g in range(5):
+            x = st.ask(jax.random.PRNGKey(g + 1), s, p)
+            assert np.allclose(np.asarray(x)[:, ~free], lo[~free]) and np.all(np.isfinite(x))
+            s = st.tell(s, x, f(x), p)
+    with pytest.raises(config.ConfigError, match="onset_fixed"):
+        config.load(overrides=["optimiser.onset_fixed=[0.0, 0.07]"])
