@@ -83,7 +83,7 @@ def run_variant(cfg: str, out: Path, sets: list[str], pop: int, gens: int, seed:
 def row(name: str, sets: list[str], res: dict) -> dict:
     rep = res["report"]
     m = readings.measures(res)
-    shares = {k: v[0] for k, v in rep.get("velocity_contribution_mps", {}).items()}
+    shares = {k: v[0] for k, v in (rep.get("velocity_contribution_mps") or {}).items()}
     out = {"variant": name, "sets": " ".join(sets)}
     out["fitness"] = res.get("fitness")
     out["gx_mps"], out["gy_mps"], out["gz_mps"] = (m.get("gx_mps"), m.get("gy_mps"), m.get("gz_mps"))
@@ -92,7 +92,7 @@ def row(name: str, sets: list[str], res: dict) -> dict:
     out["penalty_mps"] = m.get("penalty_mps")
     out["score"] = readings.score(m)
     out.update({f"gx_from_{k}": v for k, v in shares.items()})
-    out.update({f"penalty_{k}": v for k, v in rep.get("penalties", {}).items()})
+    out.update({f"penalty_{k}": v for k, v in (rep.get("penalties") or {}).items()})
     return out
 
 
