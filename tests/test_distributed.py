@@ -121,5 +121,7 @@ def test_a_peer_that_dies_mid_run_stops_the_others(tmp_path):
             if p.poll() is None:
                 p.kill()
     assert procs[0].returncode == 2 and took < 30
-    last = rest.strip().splitlines()[-1]
+    # the last line, stripped: XLA's C++ logging writes to the same descriptor from its own threads
+    # and can leave indentation before the line (seen under a loaded machine)
+    last = rest.strip().splitlines()[-1].strip()
     assert last.startswith("swing-mjx: error: process 1 stopped mid-run")
