@@ -163,9 +163,10 @@ class Shaft:
     flex_cpm: tuple[float, ...] = _f([220.0, 235.0, 250.0, 265.0, 280.0], "cycles/min", _all_pos)
     butt_tip_ratio: float = _f(3.5, "-", lambda v: v >= 1.0)
     damping_ratio: float = _f(0.03, "-", _nonneg)
-    # how much of the butt the fitter's clamp holds when the cpm is measured (shaft.py); the model
-    # itself is clamped over its rigid Club_Proximal (0.30 m), so 0.30 is no correction
-    clamp_length: float = _f(0.30, "m", _pos)
+    # how much of the butt the fitter's clamp holds when the cpm is measured (shaft.py: about 13 cm,
+    # a frequency analyser's 5 in); the model itself is clamped over its rigid Club_Proximal
+    # (0.30 m), so 0.30 is no correction (docs/open_elements.md chose 0.13)
+    clamp_length: float = _f(0.13, "m", _pos)
 
 
 @dataclass(frozen=True)

@@ -98,13 +98,27 @@ _UNSTABLE = (
 )
 
 
-def sensed_model(built: model.Built, cfg: config.Config) -> mujoco.MjModel:
+FRAME_BODIES = ("torso", "arm", "club_proximal", "club_distal")  # xpos rows of outcomes.sample
+AXIS_BODIES = ("club_proximal", "club_distal")  # xmat of outcomes.sample
+
+
+def sensed_model(built: model.Built, cfg: config.Config, frames: bool = False) -> mujoco.MjModel:
     """The model with the clubhead point as a site and its position and velocity as sensors (what
-    the stop rule reads every step); the built model's shaft stiffness and damping copied."""
+    the stop rule reads every step); with `frames`, also what the measures read (native_search.py):
+    the positions of FRAME_BODIES, the x, y, z axes of AXIS_BODIES and the club's centre-of-mass
+    velocity. The built model's shaft stiffness and damping copied."""
     spec = mujoco.MjSpec.from_string(model.mjcf(cfg, built.geom, built.rigid))
     spec.body("club_distal").add_site(name="clubhead", pos=[0.0, 0.0, built.head_depth])
-    for kind in (mujoco.mjtSensor.mjSENS_FRAMEPOS, mujoco.mjtSensor.mjSENS_FRAMELINVEL):
-        spec.add_sensor(type=kind, objtype=mujoco.mjtObj.mjOBJ_SITE, objname="clubhead")
+    sens, obj = mujoco.mjtSensor, mujoco.mjtObj
+    for kind in (sens.mjSENS_FRAMEPOS, sens.mjSENS_FRAMELINVEL):
+        spec.add_sensor(type=kind, objtype=obj.mjOBJ_SITE, objname="clubhead")
+    if frames:
+        for b in FRAME_BODIES:
+            spec.add_sensor(type=sens.mjSENS_FRAMEPOS, objtype=obj.mjOBJ_XBODY, objname=b)
+        for b in AXIS_BODIES:
+            for kind in (sens.mjSENS_FRAMEXAXIS, sens.mjSENS_FRAMEYAXIS, sens.mjSENS_FRAMEZAXIS):
+                spec.add_sensor(type=kind, objtype=obj.mjOBJ_XBODY, objname=b)
+        spec.add_sensor(type=sens.mjSENS_SUBTREELINVEL, objtype=obj.mjOBJ_BODY, objname="club_proximal")
     m = spec.compile()
     m.jnt_stiffness[:], m.dof_damping[:] = built.mj.jnt_stiffness, built.mj.dof_damping
     return m
@@ -127,20 +141,22 @@ class _Impact:
         self.x_prev = rc[:, 0].copy()  # `sens` is the rollout buffer, overwritten every step
 
 
-def population_rollout(
+def steps(
+    m: mujoco.MjModel,
     built: model.Built,
     cfg: config.Config,
     c: controls.Controls,
     n_steps: int,
     threads: int | None = None,
     stop_at_impact: bool = False,
-) -> tuple[np.ndarray, int]:
-    """Final states (P, nstate) of a population with genes `c` (leading axis P), stepped together
-    with `mujoco.rollout`, and the steps run. With `stop_at_impact`, stepping ends at the first
-    check (every `sim.chunk_steps`-ish steps, as simulate.summary) after every member's impact."""
+):
+    """Step a population with genes `c` (leading axis P) together with `mujoco.rollout` on the
+    sensed model `m`; yields, for each step k, (t_k, q_k (P, 4, rad), qd_k, tau_k, sensors at t_k
+    (P, nsensordata), the state after the step (P, nstate)). With `stop_at_impact` it ends at the
+    first check (every `sim.chunk_steps`-ish steps, as simulate.summary) after every member's
+    impact."""
     from mujoco import rollout
 
-    m = sensed_model(built, cfg)
     law = _Law(cfg, c)
     p_size = law.onset.shape[0]
     threads = threads or os.cpu_count() or 1
@@ -162,14 +178,31 @@ def population_rollout(
             t = state[0, 0]
             q = state[:, 1 : 1 + 4] + PAPER_OFFSET
             qd = state[:, 1 + nq : 1 + nq + 4]
-            _, ctrl = law(t, q, qd)
+            tau, ctrl = law(t, q, qd)
             ctrl = np.ascontiguousarray(ctrl[:, None, :])
             r.rollout(models, datas, state, ctrl, nstep=1, skip_checks=True, state=out, sensordata=sens)
             state = out[:, 0, :].copy()
             impact.update(sens[:, 0], state)  # the sensors hold the sample of t_k, like a row
+            yield t, q, qd, tau, sens[:, 0], state
             if stop_at_impact and (k + 1) % chunk == 0 and impact.done.all():
-                return state, k + 1
-    return state, n_steps
+                return
+
+
+def population_rollout(
+    built: model.Built,
+    cfg: config.Config,
+    c: controls.Controls,
+    n_steps: int,
+    threads: int | None = None,
+    stop_at_impact: bool = False,
+) -> tuple[np.ndarray, int]:
+    """Final states (P, nstate) of a population with genes `c` (leading axis P), stepped together
+    with `mujoco.rollout` (`steps`), and the steps run."""
+    m = sensed_model(built, cfg)
+    k, state = 0, None
+    for step in steps(m, built, cfg, c, n_steps, threads, stop_at_impact):
+        k, state = k + 1, step[-1]
+    return state, k
 
 
 def diverges(cfg: config.Config, integrator: str, dt: float) -> bool:

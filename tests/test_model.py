@@ -175,6 +175,6 @@ def test_camera_axes():
 
 def test_clamped_calibration_numbers(cfg):
     k, c, f = shaft.calibrate(cfg.shaft, cfg.segments)
-    assert f == pytest.approx(250.0, rel=1e-9)
+    assert f == pytest.approx(250.0 * shaft.clamp_factor(cfg.shaft, cfg.segments), rel=1e-9)
     assert k[0] / k[-1] == pytest.approx(cfg.shaft.butt_tip_ratio)
     assert np.all(c > 0)

@@ -40,14 +40,14 @@ def clamped_frequency_cpm(cfg: config.Config) -> float:
 @pytest.mark.parametrize("flex", ["L", "R", "X"])
 def test_simulated_clamped_frequency_matches_requested_cpm(flex):
     cfg = config.load(overrides=[f"shaft.flex='{flex}'"])
-    f = clamped_frequency_cpm(cfg)
+    f = clamped_frequency_cpm(cfg) / shaft.clamp_factor(cfg.shaft, cfg.segments)  # at the fitter's clamp
     assert f == pytest.approx({"L": 220.0, "R": 250.0, "X": 280.0}[flex], rel=0.02)
 
 
 def test_custom_cpm_and_profile():
     cfg = config.load(overrides=["shaft.flex='custom'", "shaft.cpm=300.0", "shaft.butt_tip_ratio=4.0"])
     k, c, f = shaft.calibrate(cfg.shaft, cfg.segments)
-    assert f == pytest.approx(300.0, rel=1e-9)
+    assert f == pytest.approx(300.0 * shaft.clamp_factor(cfg.shaft, cfg.segments), rel=1e-9)
     assert k[0] / k[4] == pytest.approx(4.0) and k[0] == k[1]
     seg = cfg.segments
     stiffer = shaft.calibrate(config.load(overrides=["shaft.flex='X'"]).shaft, seg)[0]
@@ -99,13 +99,14 @@ def test_clamp_correction():
     """A fitter's 13 cm clamp against the model's rigid 30 cm butt: by hand for a uniform shaft
     (C(c) = (L - c)^3 / 3 with a tip load at L), none at the model's own clamp, and one clear line
     for a clamp longer than the rigid butt."""
-    base = config.load()
+    base = config.load(overrides=["shaft.clamp_length=0.30"])  # the model's own clamp
     seg = base.segments
     tip = 0.9 + seg.club_distal.cm[2]
     uniform = config.load(overrides=["shaft.clamp_length=0.13", "shaft.butt_tip_ratio=1.0"]).shaft
     assert shaft.clamp_factor(uniform, seg) == pytest.approx(((tip - 0.13) / (tip - 0.30)) ** 1.5, rel=1e-5)
     assert shaft.clamp_factor(base.shaft, seg) == 1.0
-    fitter = config.load(overrides=["shaft.clamp_length=0.13"]).shaft
+    fitter = config.load().shaft  # the default: a fitter's 13 cm
+    assert fitter.clamp_length == 0.13
     k13, _, f13 = shaft.calibrate(fitter, seg)
     k30, _, f30 = shaft.calibrate(base.shaft, seg)
     assert f13 == pytest.approx(250.0 * shaft.clamp_factor(fitter, seg), rel=1e-9)
