@@ -87,7 +87,10 @@ def test_run_sweep_writes_the_table_and_figures(tmp_path):
     runs = [(r["flex"], r["run"]) for r in rows]
     assert runs == [("R", "optimised"), ("X", "optimised"), ("R", "fixed"), ("X", "fixed")]
     r, x = rows[2], rows[3]
-    assert float(x["k_tip"]) > float(r["k_tip"]) and float(x["model_cpm"]) == pytest.approx(280.0, rel=0.01)
+    factor = shaft.clamp_factor(cfg.shaft, cfg.segments)  # the model's 30 cm clamp against a fitter's
+    assert float(x["k_tip"]) > float(r["k_tip"]) and float(x["model_cpm"]) == pytest.approx(
+        280.0 * factor, rel=0.01
+    )
     assert r["lag_max_cm"] != x["lag_max_cm"]  # the same swing, another shaft: other deflections
     saved = config.load(tmp_path / "config.toml")
     assert saved.sweep.flexes == ("R", "X") and saved.optimiser.population == 8
