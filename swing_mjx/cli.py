@@ -119,6 +119,11 @@ def _other_commands(sub) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     p.add_argument("--pops", type=_pop_list, help="populations to time, e.g. 1024,4096,65536")
     p.add_argument("--native-max", type=int, metavar="P", help="time the C engine only up to P members")
+    p.add_argument(
+        "--solve",
+        action="store_true",
+        help="the time to the answer: this pipeline against the paper's GA on the C engine (solve_bench.py)",
+    )
     p = sub.add_parser("export-model", help="write the config's model as a standalone MJCF file")
     _common(p, out=False)
     p.add_argument("--out", type=Path, required=True, help="the .xml file to write (must not exist)")
@@ -288,6 +293,12 @@ def main(argv: list[str] | None = None) -> int:
         return commands.optimise(cfg, args.out, args.resume, args.json, argv)
     if args.cmd == "sweep":
         return commands.sweep(cfg, args.out, args.quick, argv)
+    if args.cmd == "bench" and args.solve:
+        from . import report, solve_bench
+
+        res = solve_bench.solve(cfg, quick=args.quick, log=_log)
+        print(report.to_json(res) if args.json else solve_bench.format_solve(res))
+        return 0
     if args.cmd == "bench":
         from . import bench, report
 

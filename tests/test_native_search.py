@@ -38,3 +38,44 @@ def test_the_papers_ga_runs_on_the_c_engine(prob):
     assert hist.shape[0] == 3 and np.all(np.diff(hist[:, 1]) >= 0)
     again = native_search.evaluate(prob, res["best_x"][None])[0][0]
     assert res["best_f"] == pytest.approx(float(again), abs=1e-4)
+
+
+def test_rk4_rollout_scores_as_the_report_does(prob, params):
+    """On RK4 (the reports' integrator) the rollout's sensors are the step's start, as the
+    report's own C-engine trajectory samples it: the same fitness to float64 rounding."""
+    import jax
+
+    from swing_mjx import controls, native
+
+    rk = run.make_problem(config.merge(prob.cfg, {"sim": {"integrator": "rk4", "dt": 0.0005}}))
+    x0 = commands.config_member(rk)
+    f = native_search.evaluate(rk, x0[None])[0][0]
+    c = controls.unravel(rk.objective.controls, x0)
+    rows, _, _ = native.trajectory(rk.setup.built, rk.cfg, c, rk.setup.n_steps)
+    g = simulate.geometry_of(rk.setup, params)
+    s = jax.jit(simulate.summary_of_rows)(rows, g, rk.ref)
+    ball = simulate.ball_of(rk.setup, params)
+    assert f == pytest.approx(float(objectives.score(rk.objective, s, ball, rk.cfg.penalty)), abs=1e-4)
+
+
+def test_bench_solve_times_three_searches_to_one_answer():
+    from conftest import TINY
+
+    from swing_mjx import solve_bench
+
+    cfg = config.load("configs/quick.toml", TINY + ["optimiser.generations=2"])
+    res = solve_bench.solve(cfg, quick=False, log=lambda s: None)
+    names = ("fast", "paper_native", "same_native")
+    assert all(res[k]["generations"] == 3 for k in names)
+    best = max(res[k]["answer"] for k in names)
+    assert res["best_known"] == pytest.approx(best)
+    winner = next(k for k in names if res[k]["answer"] == best)
+    assert res[winner]["seconds_to_answer"] is not None  # the best-known's own search answered
+    for k in names:
+        assert (res[k]["seconds_to_answer"] is None) or 0 < res[k]["seconds_to_answer"] <= res[k]["wall_s"]
+    t = {k: res[k]["seconds_to_answer"] for k in names}
+    if t["fast"] and t["paper_native"]:
+        assert res["ratio_time_to_solution"] == pytest.approx(t["paper_native"] / t["fast"])
+    else:
+        assert res["ratio_time_to_solution"] is None
+    assert "ratio_time_to_solution" in solve_bench.format_solve(res)
