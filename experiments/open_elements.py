@@ -34,7 +34,10 @@ ROUND7_BEST = [  # docs/readings/round7_hinge0.csv, its best-scoring reading (57
     "geometry.address_torso_deg=104.4",
     "geometry.ball_offset=[0.06207,0.0,0.0]",
 ]
-BASES = {"default": [], "text_hinge": ROUND7_BEST}
+# Both bases hold the model's own 30 cm clamp behind the cpm: the default when these tables were made
+# (2026-12-17), which chose the fitter's 13 cm from them (docs/open_elements.md)
+OLD_CLAMP = ["shaft.clamp_length=0.30"]
+BASES = {"default": OLD_CLAMP, "text_hinge": OLD_CLAMP + ROUND7_BEST}
 
 # One open element changed at a time (docs/open_elements.md says which sentence leaves each open).
 VARIANTS = {

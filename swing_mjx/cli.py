@@ -130,6 +130,12 @@ def _other_commands(sub) -> None:
     p.add_argument("--force", action="store_true", help="replace an existing file")
     p = sub.add_parser("plot", help="redraw the figures of a finished run directory")
     p.add_argument("run_dir", type=Path)
+    p = sub.add_parser("animate", help="a GIF of a finished run's swing, down the line and face on")
+    p.add_argument("run_dir", type=Path)
+    p.add_argument("--out", type=Path, help="the GIF to write (default RUN_DIR/swing.gif)")
+    p.add_argument("--every", type=float, default=0.005, help="seconds between frames (default 0.005)")
+    p.add_argument("--exaggerate", type=float, default=1.0, help="scale the shaft's deflection (0: rigid)")
+    p.add_argument("--force", action="store_true", help="replace an existing GIF")
     p = sub.add_parser("report", help="print the report of a finished run directory")
     p.add_argument("run_dir", type=Path)
     p.add_argument("--json", action="store_true", help="print it as one JSON object")
@@ -268,6 +274,16 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.cmd in ("plot", "report"):
             return commands.finished_run(args.cmd, args.run_dir, getattr(args, "json", False))
+        if args.cmd == "animate":
+            from . import animate
+
+            try:
+                out = args.out or args.run_dir / "swing.gif"
+                n = animate.from_run(args.run_dir, out, args.every, args.exaggerate, args.force)
+            except animate.AnimateError as e:
+                raise rundir.RunDirError(str(e)) from None
+            print(f"wrote {out}: {n} frames", file=sys.stderr)
+            return 0
         if args.cmd == "config":
             print(config.to_toml(config.load(args.config, args.set)))  # every key, value and unit
             return 0
