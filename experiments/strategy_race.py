@@ -113,7 +113,9 @@ def main(argv: list[str] | None = None) -> int:
             w.writerow(
                 [r[k] if not isinstance(r[k], float) else f"{r[k]:.6g}" for k in keys] + [target, a.tol]
             )
-    print(f"best known {target:.4f}; wrote {a.csv}", file=sys.stderr)
+    curves = {f"{r['entry']}/seed{r['seed']}": np.c_[r["curve"], np.cumsum(r["gen_s"])] for r in rows}
+    np.savez_compressed(a.csv.replace(".csv", "_curves.npz"), **curves)  # best and seconds per generation
+    print(f"best known {target:.4f}; wrote {a.csv} and its curves", file=sys.stderr)
     for e in entries:
         rs = [r for r in rows if r["entry"] == e]
         ok = [r for r in rs if np.isfinite(r["s_to_tol"])]
