@@ -136,6 +136,9 @@ def _other_commands(sub) -> None:
     p.add_argument("--every", type=float, default=0.005, help="seconds between frames (default 0.005)")
     p.add_argument("--exaggerate", type=float, default=1.0, help="scale the shaft's deflection (0: rigid)")
     p.add_argument("--force", action="store_true", help="replace an existing GIF")
+    p = sub.add_parser("compare", help="finished runs side by side: one figure and a table with the checks")
+    p.add_argument("runs", type=Path, nargs="+", metavar="RUN_DIR")
+    p.add_argument("--out", type=Path, required=True, help="a new directory for compare.png/.csv/.md")
     p = sub.add_parser("report", help="print the report of a finished run directory")
     p.add_argument("run_dir", type=Path)
     p.add_argument("--json", action="store_true", help="print it as one JSON object")
@@ -274,6 +277,15 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.cmd in ("plot", "report"):
             return commands.finished_run(args.cmd, args.run_dir, getattr(args, "json", False))
+        if args.cmd == "compare":
+            from . import compare
+
+            try:
+                paths = compare.compare(args.runs, args.out)
+            except compare.CompareError as e:
+                raise rundir.RunDirError(str(e)) from None
+            print(f"wrote {', '.join(str(p) for p in paths)}", file=sys.stderr)
+            return 0
         if args.cmd == "animate":
             from . import animate
 
