@@ -25,6 +25,9 @@ import time
 import numpy as np
 
 with contextlib.redirect_stdout(sys.stderr):
+    from swing_mjx import cli
+
+    cli._host_devices()  # one XLA device per core, as `swing-mjx optimise` runs (before jax starts)
     from swing_mjx import config, polish, run
 
 

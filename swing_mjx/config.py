@@ -247,7 +247,9 @@ class Optimiser:
     checkpoint_every: int = _f(10, "generations", lambda v: v >= 1)
     # stop once the best has gained no more than plateau_tolerance over plateau_generations
     # generations (0: run every generation; the generation count stays the ceiling)
-    plateau_generations: int = _f(20, "generations", _nonneg)
+    plateau_generations: int = _f(
+        30, "generations", _nonneg
+    )  # 20 stopped a seed 0.75 m/s short (docs/strategies.md)
     plateau_tolerance: float = _f(0.01, "fitness units", _nonneg)
     onset_bounds: tuple[float, float] = _f([0.0, 0.25], "s")
     # the four onsets held fixed (torso, shoulder, arm, wrist; [] = searched): the paper's optimum
