@@ -259,6 +259,32 @@ def _resumable(ckpt: Path, cfg) -> bool:
         return False
 
 
+def _on_finished_runs(args) -> int:
+    """`plot`, `report`, `compare` and `animate`: commands that read finished run directories."""
+    from . import commands, rundir
+
+    if args.cmd in ("plot", "report"):
+        return commands.finished_run(args.cmd, args.run_dir, getattr(args, "json", False))
+    if args.cmd == "compare":
+        from . import compare
+
+        try:
+            paths = compare.compare(args.runs, args.out)
+        except compare.CompareError as e:
+            raise rundir.RunDirError(str(e)) from None
+        print(f"wrote {', '.join(str(p) for p in paths)}", file=sys.stderr)
+        return 0
+    from . import animate
+
+    try:
+        out = args.out or args.run_dir / "swing.gif"
+        n = animate.from_run(args.run_dir, out, args.every, args.exaggerate, args.force)
+    except animate.AnimateError as e:
+        raise rundir.RunDirError(str(e)) from None
+    print(f"wrote {out}: {n} frames", file=sys.stderr)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     _host_devices()
@@ -275,27 +301,8 @@ def main(argv: list[str] | None = None) -> int:
         distributed.DistributedError,
     )
     try:
-        if args.cmd in ("plot", "report"):
-            return commands.finished_run(args.cmd, args.run_dir, getattr(args, "json", False))
-        if args.cmd == "compare":
-            from . import compare
-
-            try:
-                paths = compare.compare(args.runs, args.out)
-            except compare.CompareError as e:
-                raise rundir.RunDirError(str(e)) from None
-            print(f"wrote {', '.join(str(p) for p in paths)}", file=sys.stderr)
-            return 0
-        if args.cmd == "animate":
-            from . import animate
-
-            try:
-                out = args.out or args.run_dir / "swing.gif"
-                n = animate.from_run(args.run_dir, out, args.every, args.exaggerate, args.force)
-            except animate.AnimateError as e:
-                raise rundir.RunDirError(str(e)) from None
-            print(f"wrote {out}: {n} frames", file=sys.stderr)
-            return 0
+        if args.cmd in ("plot", "report", "compare", "animate"):
+            return _on_finished_runs(args)
         if args.cmd == "config":
             print(config.to_toml(config.load(args.config, args.set)))  # every key, value and unit
             return 0

@@ -193,13 +193,14 @@ class Sim:
 
 @dataclass(frozen=True)
 class Timing:
-    # onset s, duration s per generator (torso, shoulder, arm, wrist): the default geometry's speed
-    # optimum (make run, 2026-12-13); the paper's onsets 0, 0.07, 0.17, 0.16 s miss the ball under it
+    # onset s, duration s per generator (torso, shoulder, arm, wrist): the default's speed optimum
+    # (make run with the 13 cm clamp, 2026-12-17); the paper's onsets 0, 0.07, 0.17, 0.16 s miss
+    # the ball under this geometry
     onset: tuple[float, float, float, float] = _f(
-        [0.0786, 0.1242, 0.1387, 0.1895], "s", lambda v: min(v) >= 0
+        [0.0559, 0.0881, 0.0713, 0.1597], "s", lambda v: min(v) >= 0
     )
     duration: tuple[float, float, float, float] = _f(
-        [0.2585, 0.2328, 0.0981, 0.1595], "s", lambda v: min(v) >= 0
+        [0.2530, 0.2548, 0.0180, 0.3827], "s", lambda v: min(v) >= 0
     )
     tm_scale: float = _f(1.0, "-", _pos)
     omega_scale: float = _f(1.0, "-", _pos)

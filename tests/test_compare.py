@@ -10,16 +10,22 @@ from swing_mjx import checks, cli
 
 
 def test_compare_two_runs_differs_by_what_was_changed(tiny_cli_run, tmp_path, capsys):
+    """Two copies of one run, their clubhead velocities set by hand 1 m/s apart in Gx only (the
+    tiny run itself may not reach the ball)."""
     _, run_dir, _, _ = tiny_cli_run
-    other = tmp_path / "faster"
-    shutil.copytree(run_dir, other, ignore=shutil.ignore_patterns("*.lock", ".lock"))
-    res = json.loads((other / "best.json").read_text())
-    res["report"]["clubhead_velocity_mps"][0] += 1.0  # by hand: 1 m/s more Gx, nothing else
-    (other / "best.json").write_text(json.dumps(res))
+    runs = []
+    for name, gx in (("slower", 40.0), ("faster", 41.0)):
+        d = tmp_path / name
+        shutil.copytree(run_dir, d)
+        res = json.loads((d / "best.json").read_text())
+        res["report"]["clubhead_velocity_mps"] = [gx, -5.0, 3.0]
+        (d / "best.json").write_text(json.dumps(res))
+        runs.append(d)
+    run_dir, other = runs
     out = tmp_path / "cmp"
     assert cli.main(["compare", str(run_dir), str(other), "--out", str(out)]) == 0
     rows = {r[0]: r[1:] for r in csv.reader(open(out / "compare.csv"))}
-    assert rows["figure"] == [run_dir.name, "faster", "B - A"]
+    assert rows["figure"] == ["slower", "faster", "B - A"]
     assert float(rows["Gx (m/s)"][2]) == 1.0
     assert float(rows["Gy (m/s)"][2]) == 0.0 and float(rows["checks passed"][2]) == 0.0
     assert all(f"check {c.name}" in rows for c in checks.CHECKS)
