@@ -285,6 +285,31 @@ def _on_finished_runs(args) -> int:
     return 0
 
 
+def _bench(args, cfg) -> int:
+    """`bench`: the engines' speed, or with `--solve` the time to the answer."""
+    from . import report
+
+    if args.solve:
+        from . import solve_bench
+
+        res = solve_bench.solve(cfg, quick=args.quick, log=_log)
+        print(report.to_json(res) if args.json else solve_bench.format_solve(res))
+        return 0
+    from . import bench
+
+    res = bench.run_bench(
+        cfg,
+        quick=args.quick,
+        log=_log,
+        path=args.config,
+        overrides=args.set,
+        pops=args.pops,
+        native_max=args.native_max,
+    )
+    print(report.to_json(res) if args.json else bench.format_table(res))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     _host_devices()
@@ -328,26 +353,8 @@ def main(argv: list[str] | None = None) -> int:
         return commands.optimise(cfg, args.out, args.resume, args.json, argv)
     if args.cmd == "sweep":
         return commands.sweep(cfg, args.out, args.quick, argv)
-    if args.cmd == "bench" and args.solve:
-        from . import report, solve_bench
-
-        res = solve_bench.solve(cfg, quick=args.quick, log=_log)
-        print(report.to_json(res) if args.json else solve_bench.format_solve(res))
-        return 0
     if args.cmd == "bench":
-        from . import bench, report
-
-        res = bench.run_bench(
-            cfg,
-            quick=args.quick,
-            log=_log,
-            path=args.config,
-            overrides=args.set,
-            pops=args.pops,
-            native_max=args.native_max,
-        )
-        print(report.to_json(res) if args.json else bench.format_table(res))
-        return 0
+        return _bench(args, cfg)
     return 2
 
 
