@@ -24,6 +24,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib import animation  # noqa: E402
 
+from . import rundir  # noqa: E402
+
 GRIP, MID1, RC, TOE = 3, 4, 7, 8  # outcomes.skeleton's points: the wrist (grip), ..., r_c, the toe
 BENT = (5, 6, 7)  # the points a bent shaft moves
 
@@ -110,7 +112,7 @@ def animate(
     return len(pick)
 
 
-class AnimateError(ValueError):
+class AnimateError(rundir.RunDirError):
     """Bad input to `animate`; the message is one line."""
 
 

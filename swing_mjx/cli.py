@@ -260,27 +260,22 @@ def _resumable(ckpt: Path, cfg) -> bool:
 
 
 def _on_finished_runs(args) -> int:
-    """`plot`, `report`, `compare` and `animate`: commands that read finished run directories."""
-    from . import commands, rundir
+    """`plot`, `report`, `compare` and `animate`: commands that read finished run directories
+    (their errors are rundir.RunDirError's)."""
+    from . import commands
 
     if args.cmd in ("plot", "report"):
         return commands.finished_run(args.cmd, args.run_dir, getattr(args, "json", False))
     if args.cmd == "compare":
         from . import compare
 
-        try:
-            paths = compare.compare(args.runs, args.out)
-        except compare.CompareError as e:
-            raise rundir.RunDirError(str(e)) from None
+        paths = compare.compare(args.runs, args.out)
         print(f"wrote {', '.join(str(p) for p in paths)}", file=sys.stderr)
         return 0
     from . import animate
 
-    try:
-        out = args.out or args.run_dir / "swing.gif"
-        n = animate.from_run(args.run_dir, out, args.every, args.exaggerate, args.force)
-    except animate.AnimateError as e:
-        raise rundir.RunDirError(str(e)) from None
+    out = args.out or args.run_dir / "swing.gif"
+    n = animate.from_run(args.run_dir, out, args.every, args.exaggerate, args.force)
     print(f"wrote {out}: {n} frames", file=sys.stderr)
     return 0
 

@@ -24,11 +24,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import checks  # noqa: E402
+from . import checks, rundir  # noqa: E402
 from .simulate import COL  # noqa: E402
 
 
-class CompareError(ValueError):
+class CompareError(rundir.RunDirError):
     """Bad input to `compare`; the message is one line."""
 
 

@@ -22,9 +22,10 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import controls, native, objectives, outcomes, run, simulate, strategies
+from . import controls, native, outcomes, run, simulate
 
 
+@functools.lru_cache(maxsize=8)
 def _scorer(prob: run.Problem) -> Callable:
     """(t (T,), q_deg (P, T, 4), qd, tau, sensors (P, T, ns)) -> (fitness, penalty, Gx), jitted."""
     built, cfg = prob.setup.built, prob.cfg
@@ -36,7 +37,6 @@ def _scorer(prob: run.Problem) -> Callable:
     club_mass = float(np.sum(oc.club_mass))
     g = simulate.geometry_of(prob.setup, prob.default_params)
     ball = simulate.ball_of(prob.setup, prob.default_params)
-    pen = cfg.penalty
 
     def frame(s):
         """The sample's inputs from one step's sensors: the bodies' positions and axes, and the
@@ -55,16 +55,15 @@ def _scorer(prob: run.Problem) -> Callable:
         prev = jnp.concatenate([mom[:1], mom[:-1]])
         radial = jax.vmap(lambda a, b, xm: outcomes.radial_force(a, b, dt, xm, oc))(mom, prev, xmat)
         rows = jnp.concatenate([t[:, None], q_deg, qd, tau, smp, radial[:, None]], axis=1)
-        s = simulate.summary_of_rows(rows, g, prob.ref)
-        total = sum(objectives.penalties(s, ball, pen).values())
-        return objectives.score(prob.objective, s, ball, pen), total, objectives.gx(s)
+        return run.scored_summary(prob, simulate.summary_of_rows(rows, g, prob.ref), ball)
 
     return jax.jit(jax.vmap(one, in_axes=(None, 0, 0, 0, 0)))
 
 
 @functools.lru_cache(maxsize=8)
-def _cached_scorer(prob: run.Problem) -> Callable:
-    return _scorer(prob)
+def _sensed(prob: run.Problem):
+    """The problem's model with the measures' sensors (native.sensed_model), compiled once."""
+    return native.sensed_model(prob.setup.built, prob.cfg, frames=True)
 
 
 def evaluate(prob: run.Problem, x: np.ndarray, threads: int | None = None) -> tuple[np.ndarray, ...]:
@@ -72,7 +71,7 @@ def evaluate(prob: run.Problem, x: np.ndarray, threads: int | None = None) -> tu
     config's integrator and step, its stop rule), as run.evaluate gives them on MJX."""
     built, cfg = prob.setup.built, prob.cfg
     c = controls.unravel(prob.objective.controls, np.asarray(x, float))
-    m = native.sensed_model(built, cfg, frames=True)
+    m = _sensed(prob)
     n_steps = prob.setup.n_steps
     ts, cols = [], ([], [], [], [])  # q (deg), qd, tau, sensors
     for t, q, qd, tau, s, _ in native.steps(m, built, cfg, c, n_steps, threads, cfg.sim.stop_at_impact):
@@ -84,31 +83,12 @@ def evaluate(prob: run.Problem, x: np.ndarray, threads: int | None = None) -> tu
     pad = n_steps - len(ts)
     ts = np.asarray(ts + [ts[-1]] * pad)
     stack = [np.stack(col + [col[-1]] * pad, axis=1) for col in cols]
-    f, pen, gx = _cached_scorer(prob)(ts, *stack)
+    f, pen, gx = _scorer(prob)(ts, *stack)
     return np.asarray(f), np.asarray(pen), np.asarray(gx)
 
 
 def make_steps(prob: run.Problem, threads: int | None = None) -> tuple[Callable, Callable]:
     """`first(key, base)` and `step(key, state, base)` as run.make_steps gives them, with the
     population evaluated on the C engine (the shaft and geometry of the built model: `base` is
-    not read). The strategy's ask and tell are the same jitted functions."""
-    opt = prob.cfg.optimiser
-    pop = int(opt.population)
-    strat = strategies.get(opt.strategy)
-    gp = strat.make_params(opt, prob.lo, prob.hi)
-    init = jax.jit(lambda key: strat.init(key, gp, pop))
-    ask = jax.jit(lambda key, st: strat.ask(key, st, gp))
-    tell = jax.jit(lambda st, x, f: strat.tell(st, x, f, gp))
-
-    def evaluate_tell(st, x):
-        f, pen, gx = evaluate(prob, np.asarray(x), threads)
-        return tell(st, x, jnp.asarray(f, x.dtype)), f, pen, gx
-
-    def first(key, _base):
-        st = init(key)
-        return evaluate_tell(st, st.pop)
-
-    def step(key, st, _base):
-        return evaluate_tell(st, ask(key, st))
-
-    return first, step
+    not read)."""
+    return run.make_steps(prob, evaluate=lambda x: evaluate(prob, x, threads))

@@ -93,13 +93,14 @@ def evaluate(prob: Problem, x: jax.Array, base: simulate.Params) -> tuple[jax.Ar
     timing, p = member(prob, x, base)
     s = jax.vmap(simulate.summary, in_axes=(None, 0, 0, None))(prob.setup, timing, p, prob.ref)
     ball = jax.vmap(simulate.ball_of, in_axes=(None, 0))(prob.setup, p)
+    return jax.vmap(functools.partial(scored_summary, prob))(s, ball)
+
+
+def scored_summary(prob: Problem, s: simulate.Summary, ball: jax.Array) -> tuple[jax.Array, ...]:
+    """Fitness, total penalty (m/s) and Gx (m/s) of one swing's summary (either engine's)."""
     pen = prob.cfg.penalty
-
-    def one(s, ball):
-        total = sum(objectives.penalties(s, ball, pen).values())
-        return objectives.score(prob.objective, s, ball, pen), total, objectives.gx(s)
-
-    return jax.vmap(one)(s, ball)
+    total = sum(objectives.penalties(s, ball, pen).values())
+    return objectives.score(prob.objective, s, ball, pen), total, objectives.gx(s)
 
 
 # "auto": the whole evaluation measured 0.88x as fast with it at 128 members per device (fixed
@@ -150,24 +151,35 @@ def population_sharding(pop: int, devices: int = 0):
     return jax.sharding.NamedSharding(mesh, jax.sharding.PartitionSpec("pop"))
 
 
-def make_steps(prob: Problem) -> tuple[Callable, Callable]:
+def make_steps(prob: Problem, evaluate: Callable | None = None) -> tuple[Callable, Callable]:
     """The strategy's (`optimiser.strategy`) first evaluation and its generation step:
-    `first(key, base)`, `step(key, state, base)`. Both end in the same jit-compiled
-    evaluate-and-tell (the simulation compiles once); drawing the first population and asking for
-    the next are small functions of their own."""
+    `first(key, base)`, `step(key, state, base)`. On MJX (`evaluate` None) both end in the same
+    jit-compiled evaluate-and-tell (the simulation compiles once); a host `evaluate(x) -> (fitness,
+    penalty, Gx)` (native_search.py: the C engine) is called between the jitted strategy's steps
+    instead, and `base` is not read. Drawing the first population and asking for the next are
+    small functions of their own."""
     opt = prob.cfg.optimiser
     pop = int(opt.population)
     strat = strategies.get(opt.strategy)
     gp = strat.make_params(opt, prob.lo, prob.hi)
-    scored = batch_evaluate(prob, pop, opt.devices)
     sh = population_sharding(pop, opt.devices)
     # results replicated to every device: every process (distributed.py) holds the whole GA state
     rep = None if sh is None else jax.sharding.NamedSharding(sh.mesh, jax.sharding.PartitionSpec())
 
-    @functools.partial(jax.jit, out_shardings=rep)
-    def evaluate_tell(st, x, base):
-        f, pen, gx = scored(x, base)
-        return strat.tell(st, x, f, gp), f, pen, gx
+    if evaluate is None:
+        scored = batch_evaluate(prob, pop, opt.devices)
+
+        @functools.partial(jax.jit, out_shardings=rep)
+        def evaluate_tell(st, x, base):
+            f, pen, gx = scored(x, base)
+            return strat.tell(st, x, f, gp), f, pen, gx
+
+    else:
+        tell = jax.jit(lambda st, x, f: strat.tell(st, x, f, gp), out_shardings=rep)
+
+        def evaluate_tell(st, x, _base):
+            f, pen, gx = evaluate(np.asarray(x))
+            return tell(st, x, jnp.asarray(f, x.dtype)), f, pen, gx
 
     init = jax.jit(lambda key: strat.init(key, gp, pop), out_shardings=rep)
     ask = jax.jit(lambda key, st: strat.ask(key, st, gp), out_shardings=rep)

@@ -91,9 +91,12 @@ def solve(
     out = {}
     for name, (c, engine) in runs.items():
         log(f"{name}: {c.optimiser.strategy}, {c.sim.integrator} {1000 * c.sim.dt:g} ms, {engine} ...")
-        r = search(c, engine, log)
-        r["answer"] = resimulated(cfg, r["best_x"])
-        out[name] = r
+        out[name] = search(c, engine, log)
+    # every search's bests re-simulated in one batch (one model, one compile)
+    answers = resimulated(cfg, np.concatenate([r["best_x"] for r in out.values()]))
+    ends = np.cumsum([len(r["best_x"]) for r in out.values()])[:-1]
+    for r, a in zip(out.values(), np.split(answers, ends)):
+        r["answer"] = a
     target = best_known if best_known is not None else max(float(r["answer"].max()) for r in out.values())
     res = {
         "best_known": target,
