@@ -83,20 +83,14 @@ def make_problem(cfg: config.Config, su: simulate.Setup | None = None) -> Proble
 def member(prob: Problem, x: jax.Array, base: simulate.Params) -> tuple[controls.Timing, simulate.Params]:
     """The muscles' timing and per-member Params of vectors `x` (..., n); genes that name a Params
     field (the validation scales) override `base`, the rest of `base` (shaft, geometry) is shared."""
-    return members(prob, x, simulate.broadcast(base, x.shape[:-1]))
-
-
-def members(
-    prob: Problem, x: jax.Array, per_member: simulate.Params
-) -> tuple[controls.Timing, simulate.Params]:
-    """`member` with a Params per member already (`per_member` with the leading shape of `x`)."""
     timing, overrides = controls.split(controls.unravel(prob.objective.controls, x))
-    return timing, dataclasses.replace(per_member, **overrides)
+    return timing, dataclasses.replace(simulate.broadcast(base, x.shape[:-1]), **overrides)
 
 
 def evaluate(prob: Problem, x: jax.Array, base: simulate.Params) -> tuple[jax.Array, jax.Array, jax.Array]:
-    """Fitness, total penalty (m/s) and Gx (m/s) of a population `x` (P, n) sharing `base`."""
-    return evaluate_members(prob, x, simulate.broadcast(base, x.shape[:-1]))
+    """Fitness, total penalty (m/s) and Gx (m/s) of a population `x` (P, n) sharing `base`: the
+    shared model's constants are computed once for the population, not once per member."""
+    return jax.vmap(functools.partial(evaluate_one, prob), in_axes=(0, None))(x, base)
 
 
 def evaluate_members(
@@ -104,10 +98,16 @@ def evaluate_members(
 ) -> tuple[jax.Array, jax.Array, jax.Array]:
     """`evaluate` with a Params per member (`base` with the leading P of `x`): the populations of
     many sweep points flattened into one (sweeps/search.py)."""
-    timing, p = members(prob, x, base)
-    s = jax.vmap(simulate.summary, in_axes=(None, 0, 0, None))(prob.setup, timing, p, prob.ref)
-    ball = jax.vmap(simulate.ball_of, in_axes=(None, 0))(prob.setup, p)
-    return jax.vmap(functools.partial(scored_summary, prob))(s, ball)
+    return jax.vmap(functools.partial(evaluate_one, prob))(x, base)
+
+
+def evaluate_one(
+    prob: Problem, x: jax.Array, base: simulate.Params
+) -> tuple[jax.Array, jax.Array, jax.Array]:
+    """Fitness, total penalty and Gx of one member `x` (n,) with Params `base`."""
+    timing, p = member(prob, x, base)
+    s = simulate.summary(prob.setup, timing, p, prob.ref)
+    return scored_summary(prob, s, simulate.ball_of(prob.setup, p))
 
 
 def scored_summary(prob: Problem, s: simulate.Summary, ball: jax.Array) -> tuple[jax.Array, ...]:
