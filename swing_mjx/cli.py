@@ -362,6 +362,16 @@ def main(argv: list[str] | None = None) -> int:
         print(f"swing-mjx: error: {why}", file=sys.stderr)
         return 2
     argv = ["swing-mjx"] + list(sys.argv[1:] if argv is None else argv)
+    try:
+        return _command(args, cfg, argv)
+    except Exception:
+        distributed.settle()  # a peer's death ends the process with its one line, not this traceback
+        raise
+
+
+def _command(args: argparse.Namespace, cfg, argv: list[str]) -> int:
+    from . import commands
+
     if args.cmd == "simulate":
         return commands.simulate_one(cfg, args.out, args.json, argv)
     if args.cmd in ("optimise", "validate"):

@@ -221,6 +221,22 @@ def watch(links: dict[int, socket.socket], me: int) -> None:
 
     atexit.register(bye)
     threading.Thread(target=loop, name="swing-mjx-peers", daemon=True).start()
+    _WATCHED.set()
+
+
+_WATCHED = threading.Event()
+SETTLE_S = (
+    3.0  # a dead peer's link closes at once (the kernel closes its sockets); the watcher polls each 1 s
+)
+
+
+def settle() -> None:
+    """Called on an exception in a watched run, before it propagates: the usual cause is a peer's
+    death breaking a collective, and then the watcher ends this process within a second with its
+    one line (exit 2), not the broken collective's traceback (which would otherwise race it). If
+    no peer died, the exception goes on after `SETTLE_S`."""
+    if _WATCHED.is_set():
+        time.sleep(SETTLE_S)
 
 
 def initialize(c: Cluster, timeout_s: int = 300, log: Callable[[str], None] = print) -> None:
