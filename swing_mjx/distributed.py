@@ -225,9 +225,8 @@ def watch(links: dict[int, socket.socket], me: int) -> None:
 
 
 _WATCHED = threading.Event()
-SETTLE_S = (
-    3.0  # a dead peer's link closes at once (the kernel closes its sockets); the watcher polls each 1 s
-)
+# a dead peer's link closes at once (the kernel closes its sockets), and the watcher polls each 1 s
+SETTLE_S = 3.0
 
 
 def settle() -> None:

@@ -117,16 +117,21 @@ def shoulder_axis_at_top(g: config.GeometryChoices) -> np.ndarray:
     return sz
 
 
+def _lowest_shoulder(r_t: np.ndarray, sz: np.ndarray, v: np.ndarray, q_s_top: float) -> float:
+    """Q_Shoulder (after the top, on a 0.25 deg grid) where `v`, a vector in the frame before the
+    shoulder's turn, points lowest in the world."""
+    grid = np.deg2rad(np.arange(0.0, 360.0, 0.25))
+    z = np.array([(r_t @ rot(sz, q) @ v)[2] for q in grid])
+    q = float(grid[np.argmin(z)])
+    return q + 2 * np.pi if q <= q_s_top else q
+
+
 def _address_shoulder(
     r_t: np.ndarray, sz: np.ndarray, arm0: np.ndarray, q_s_top: float
 ) -> tuple[float, np.ndarray]:
     """Address: torso turned (`r_t`), arm rolled, wrist straight; Q_Shoulder (after the top) where
     the arm points lowest, and the arm's direction there."""
-    grid = np.deg2rad(np.arange(0.0, 360.0, 0.25))
-    z = np.array([(r_t @ rot(sz, q) @ arm0)[2] for q in grid])
-    q_s_a = float(grid[np.argmin(z)])
-    if q_s_a <= q_s_top:
-        q_s_a += 2 * np.pi
+    q_s_a = _lowest_shoulder(r_t, sz, arm0, q_s_top)
     a_addr = r_t @ rot(sz, q_s_a) @ arm0
     if a_addr[1] > 0:
         raise GeometryError(
@@ -224,10 +229,7 @@ def _cocked_address(g, r_t, sz, arm0, a_top, perp, q_s_top, q_a_a, lengths, loft
         h = to_address @ rot(a_top, turn) @ unit(perp)
         s_addr = rot(h, -omega) @ a_addr
         head = arm_len * arm0 + club_len * (r_chain.T @ s_addr)  # shoulder -> clubhead, chain frame
-        grid = np.deg2rad(np.arange(0.0, 360.0, 0.25))
-        z = np.array([(r_t @ rot(sz, q) @ rot(arm0, sign * q_a_a) @ head)[2] for q in grid])
-        q_new = float(grid[np.argmin(z)])
-        q_new += 2 * np.pi if q_new <= q_s_top else 0.0
+        q_new = _lowest_shoulder(r_t, sz, rot(arm0, sign * q_a_a) @ head, q_s_top)
         if abs(q_new - q_s_a) < 1e-12:
             break
         q_s_a = q_new
