@@ -2,6 +2,7 @@
 
 Usage: python experiments/checks_near_optimum.py [CONFIG] [--slack 1.0] [--best F] [--x0 G,G,...]
            [--sigma 0.05] [--pop 16] [--gens 40] [--seed 0] [--weight 10] [--workers 2] [--out CSV]
+           [--set KEY=VALUE ...] [--step rk4:0.001] [--speed --only CHECK ...]
 
 The speed objective ranks swings by Gx less their penalties; the paper's checks (checks.py) are not
 in it, and several swings of nearly equal fitness pass different checks (docs/open_elements.md,
@@ -53,20 +54,22 @@ with contextlib.redirect_stdout(sys.stderr):
         simulate,
     )
 
-STEP = ("rk4", 0.001)
+STEP = "rk4:0.001"  # the members' integrator and step (--step)
 _W: dict = {}
 
 
-def _setup(path: str) -> None:
-    """Each worker's problem and its model at STEP (built once a process)."""
-    cfg = config.load(path)
+def _setup(path: str, sets: list[str] | None = None, step: str = STEP) -> None:
+    """Each worker's problem and its model at `step` ("integrator:dt", built once a process), with
+    `--set` overrides."""
+    cfg = config.load(path, sets)
     prob = run.make_problem(cfg)
-    rcfg = config.merge(cfg, {"sim": {"integrator": STEP[0], "dt": STEP[1]}})
+    integrator, dt = step.split(":")
+    rcfg = config.merge(cfg, {"sim": {"integrator": integrator, "dt": float(dt)}})
     _W.update(prob=prob, rcfg=rcfg, rb=model.build(rcfg))
 
 
 def member(x: np.ndarray) -> tuple[float, dict, int]:
-    """(fitness, each check's result, checks passed) of one gene vector at STEP."""
+    """(fitness, each check's result, checks passed) of one gene vector at the workers' step."""
     prob, rcfg, rb = _W["prob"], _W["rcfg"], _W["rb"]
     genes = controls.unravel(prob.objective.controls, np.asarray(x))
     rows, qpos, qvel = native.trajectory(rb, rcfg, genes, rcfg.sim.n_steps)
@@ -114,10 +117,12 @@ def main() -> int:
     ap.add_argument("--weight", type=float, default=10.0, help="score per m/s of fitness below the target")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--only", nargs="+", default=None, help="score only these checks (checks.CHECKS names)")
+    ap.add_argument("--step", default=STEP, help="the members' integrator:dt (RK4's damping is explicit)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a config override")
     ap.add_argument("--speed", action="store_true", help="maximise fitness less weight x shortfall instead")
     ap.add_argument("--out", default="runs/checks_near_optimum.csv")
     a = ap.parse_args()
-    _setup(a.config)
+    _setup(a.config, a.set, a.step)
     prob = _W["prob"]
     x0 = analysis.config_member(prob) if a.x0 is None else np.asarray([float(v) for v in a.x0.split(",")])
     names = [c.name for c in checks.CHECKS]
@@ -129,7 +134,7 @@ def main() -> int:
     s0 = score_of(r0, a.only)
     target = (f0 if a.best is None else a.best) - a.slack
     print(
-        f"x0: fitness {f0:.3f} (RK4 1 ms), score {s0:.2f}, {k0}/{len(checks.CHECKS)} checks; target {target:.2f}"
+        f"x0: fitness {f0:.3f} ({a.step}), score {s0:.2f}, {k0}/{len(checks.CHECKS)} checks; target {target:.2f}"
     )
     p, st = start(prob, x0, a.sigma, a.pop)
     ask, tell = jax.jit(cmaes.ask), jax.jit(cmaes.tell)
@@ -138,7 +143,7 @@ def main() -> int:
     t0 = time.time()
     with (
         open(a.out, "w", newline="") as fh,
-        mp.get_context("spawn").Pool(a.workers, _setup, (a.config,)) as pool,
+        mp.get_context("spawn").Pool(a.workers, _setup, (a.config, a.set, a.step)) as pool,
     ):
         w = csv.writer(fh)
         w.writerow(["gen", *[f"x{i}" for i in range(len(x0))], "fitness", "score", "passed", *names])
