@@ -59,6 +59,8 @@ def analyse(
     rep, _, traj = _native_swing(prob, genes, rcfg, rb)
     rows, qpos, qvel = traj
     search = {"integrator": sim.integrator, "dt_s": sim.dt, "status": srep["status"]}
+    if "miss_distance_m" in srep:
+        search["miss_distance_m"] = srep["miss_distance_m"]
     search["fitness"] = sf if search_f is None else search_f
     rep["search"] = search
     rep["search_fitness"] = search["fitness"]

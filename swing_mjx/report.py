@@ -134,7 +134,10 @@ def search_line(r: dict) -> str | None:
         return None
     f = search.get("fitness")
     fit = f", fitness {f:.2f}" if f is not None and math.isfinite(f) and f > objectives.WORST else ""
-    return f"search's swing     {search['status']} ({_step(search)}){fit}"
+    st = search["status"]
+    if st == "miss" and search.get("miss_distance_m") is not None:
+        st = f"miss by {100 * search['miss_distance_m']:.1f} cm"  # beyond penalty.miss_tolerance
+    return f"search's swing     {st} ({_step(search)}){fit}"
 
 
 def _impact_lines(r: dict) -> list[str]:

@@ -35,6 +35,15 @@ def test_a_diverging_search_is_said_with_its_key(capsys):
     )
 
 
+def test_the_search_line_says_how_far_a_search_swing_missed():
+    """A search swing beyond the miss tolerance is said with its distance, an impact without one."""
+    r = {"search": {"integrator": "euler", "dt_s": 0.0005, "status": "miss", "miss_distance_m": 0.0314}}
+    r["search"]["fitness"] = 40.08
+    assert report.search_line(r) == "search's swing     miss by 3.1 cm (euler, dt 0.5 ms), fitness 40.08"
+    r["search"].update(status="impact", miss_distance_m=0.01)
+    assert report.search_line(r) == "search's swing     impact (euler, dt 0.5 ms), fitness 40.08"
+
+
 def test_a_diverging_report_keeps_stdout_json_and_the_cwd_clean(capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     over = ["--set", "sim.report_dt=0.02", "--set", "sim.report_integrator='euler'"]
