@@ -31,6 +31,7 @@ import dataclasses
 import multiprocessing as mp
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -125,6 +126,8 @@ def main() -> int:
     _setup(a.config, a.set, a.step)
     prob = _W["prob"]
     x0 = analysis.config_member(prob) if a.x0 is None else np.asarray([float(v) for v in a.x0.split(",")])
+    if x0.shape != np.shape(prob.lo):
+        raise SystemExit(f"--x0: {x0.size} genes given, the objective has {np.size(prob.lo)}")
     names = [c.name for c in checks.CHECKS]
     if a.only and set(a.only) - set(names):
         raise SystemExit(
@@ -141,6 +144,7 @@ def main() -> int:
     key = jax.random.PRNGKey(a.seed)
     best = (objective(f0, s0, target, a.weight, a.speed), x0, f0, s0, k0)
     t0 = time.time()
+    Path(a.out).parent.mkdir(parents=True, exist_ok=True)
     with (
         open(a.out, "w", newline="") as fh,
         mp.get_context("spawn").Pool(a.workers, _setup, (a.config, a.set, a.step)) as pool,
