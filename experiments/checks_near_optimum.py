@@ -103,7 +103,7 @@ def start(prob: run.Problem, x0: np.ndarray, sigma: float, pop: int) -> tuple:
     return p, dataclasses.replace(st, mean=mean, gen=jnp.ones((), jnp.int32))
 
 
-def main() -> int:
+def _args() -> argparse.Namespace:
     ap = argparse.ArgumentParser()
     ap.add_argument("config", nargs="?", default="configs/paper.toml")
     ap.add_argument("--slack", type=float, default=1.0, help="m/s below the best-known fitness allowed")
@@ -122,7 +122,11 @@ def main() -> int:
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a config override")
     ap.add_argument("--speed", action="store_true", help="maximise fitness less weight x shortfall instead")
     ap.add_argument("--out", default="runs/checks_near_optimum.csv")
-    a = ap.parse_args()
+    return ap.parse_args()
+
+
+def main() -> int:
+    a = _args()
     _setup(a.config, a.set, a.step)
     prob = _W["prob"]
     x0 = analysis.config_member(prob) if a.x0 is None else np.asarray([float(v) for v in a.x0.split(",")])
