@@ -11,14 +11,15 @@ eight genes (the four onsets and durations) by CMA-ES (swing_mjx/cmaes.py) from 
 [timing] (the default: `make run`'s optimum) or `--x0`, it minimises the checks' summed shortfall
 (`checks.score`, 0 = every check passes) plus `weight` per m/s of fitness below the best-known
 fitness less `slack` (`--only`: the shortfall of the named checks alone; `--speed`: the fitness
-less `weight` per unit of shortfall, i.e. the fastest swing that meets those checks). If some swing within `slack` m/s of the optimum passes every check, the
-model can make the paper's swing and the speed objective is what passes it by; if none comes
-near, the model cannot, under this geometry.
+less `weight` per unit of shortfall, i.e. the fastest swing that meets those checks). If some
+swing within `slack` m/s of the optimum passes every check, the model can make the paper's swing
+and the speed objective is what passes it by; if none comes near, the model cannot, under this
+geometry.
 
 Each member is simulated on MuJoCo's C engine with RK4 at 1 ms (within 0.08-0.17 m/s of the
 report's RK4 0.2 ms on the optima measured: README "Performance"), in `workers` processes; the
 best member found is re-simulated at the report's step (analysis.analyse) and its checks printed.
-Every member goes to the CSV (genes, fitness, score, checks passed). Not in the paper: a
+Every member goes to the CSV (genes, fitness, score, checks passed, each check's value). Not in the paper: a
 diagnostic of the model, not a search any command runs.
 """
 
@@ -50,9 +51,7 @@ with contextlib.redirect_stdout(sys.stderr):
         contributions,
         controls,
         model,
-        native,
         run,
-        simulate,
     )
 
 STEP = "rk4:0.001"  # the members' integrator and step (--step)
@@ -73,9 +72,7 @@ def member(x: np.ndarray) -> tuple[float, dict, int]:
     """(fitness, each check's result, checks passed) of one gene vector at the workers' step."""
     prob, rcfg, rb = _W["prob"], _W["rcfg"], _W["rb"]
     genes = controls.unravel(prob.objective.controls, np.asarray(x))
-    rows, qpos, qvel = native.trajectory(rb, rcfg, genes, rcfg.sim.n_steps)
-    s = analysis.rows_summary(rows, simulate.GeometryParams.from_built(rb), prob.ref)
-    rep, f = run.summary_report(prob.objective, prob.cfg.penalty, s, jnp.asarray(rb.ball), prob.cfg.ball)
+    rep, f, (rows, qpos, qvel) = analysis._native_swing(prob, genes, rcfg, rb)  # as a report's swing
     rep.update(contributions.report(rb, rows, qpos, qvel, rep["impact_time_s"]))
     res = checks.report(rb, rows, qpos, qvel, rep, np.asarray(genes.onset))["checks"]
     return float(f), res, sum(c["pass"] for c in res.values())
