@@ -53,6 +53,11 @@ def _f(default: Any, unit: str, check=None, of: type | None = None) -> Any:
     return field(default=default, metadata={"unit": unit, "check": check, "of": of})
 
 
+def _held(v) -> bool:
+    """Four genes held (>= 0) or searched (-1), or none held ([])."""
+    return len(v) in (0, 4) and all(x >= 0 or x == -1 for x in v)
+
+
 def _u(unit: str, check=None) -> Any:
     """A config field whose default its section's owner sets (segments, generators)."""
     return field(metadata={"unit": unit, "check": check})
@@ -298,10 +303,13 @@ class Optimiser:
     )  # 20 stopped a seed 0.75 m/s short (docs/strategies.md)
     plateau_tolerance: float = _f(0.01, "fitness units", _nonneg)
     onset_bounds: tuple[float, float] = _f([0.0, 0.25], "s")
-    # the four onsets held fixed (torso, shoulder, arm, wrist; [] = searched): the paper's optimum
-    # has 0, 0.07, 0.17, 0.16 s (issue 17 item 4's test of a reading)
-    onset_fixed: tuple[float, ...] = _f([], "s", lambda v: len(v) in (0, 4) and all(x >= 0 for x in v))
+    # the four onsets held fixed (torso, shoulder, arm, wrist; [] = all searched, -1 = that one
+    # searched): the paper's optimum has 0, 0.07, 0.17, 0.16 s (issue 17 item 4's test of a
+    # reading), and "M_Torso being activated at t = 0 s" alone is [0, -1, -1, -1]
+    onset_fixed: tuple[float, ...] = _f([], "s (-1: searched)", _held)
     duration_bounds: tuple[float, float] = _f([0.0, 0.40], "s")
+    # the four durations held the same way (0: that generator off)
+    duration_fixed: tuple[float, ...] = _f([], "s (-1: searched)", _held)
     tm_scale_bounds: tuple[float, float] = _f([0.7, 1.3], "-")
     omega_scale_bounds: tuple[float, float] = _f([0.7, 1.3], "-")
     polish_steps: int = _f(0, "-", _nonneg)

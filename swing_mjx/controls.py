@@ -60,18 +60,17 @@ def names(cls: type) -> tuple[str, ...]:
 
 
 def bounds(cls: type, opt: config.Optimiser) -> tuple[np.ndarray, np.ndarray]:
-    """Lower and upper bound of each gene, from the optimiser section (`onset_fixed`: the onsets'
-    bounds collapse to those values, so every strategy holds them)."""
+    """Lower and upper bound of each gene, from the optimiser section (`onset_fixed`,
+    `duration_fixed`: a held gene's bounds collapse to its value, so every strategy holds it; -1
+    leaves that gene searched)."""
     lo: list[float] = []
     hi: list[float] = []
     for f in dataclasses.fields(cls):
-        if f.metadata["bounds"] == "onset_bounds" and len(opt.onset_fixed):
-            lo += list(opt.onset_fixed)
-            hi += list(opt.onset_fixed)
-            continue
-        b = getattr(opt, f.metadata["bounds"])
-        lo += [b[0]] * f.metadata["size"]
-        hi += [b[1]] * f.metadata["size"]
+        name = f.metadata["bounds"]
+        b = getattr(opt, name)
+        held = getattr(opt, name.replace("_bounds", "_fixed"), ()) or (-1.0,) * f.metadata["size"]
+        lo += [b[0] if x < 0 else x for x in held]
+        hi += [b[1] if x < 0 else x for x in held]
     return np.asarray(lo), np.asarray(hi)
 
 

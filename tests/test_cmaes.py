@@ -97,3 +97,16 @@ def test_fixed_onsets_are_held_by_both_strategies():
             s = st.tell(s, x, f(x), p)
     with pytest.raises(config.ConfigError, match="onset_fixed"):
         config.load(overrides=["optimiser.onset_fixed=[0.0, 0.07]"])
+
+
+def test_one_gene_held_the_others_searched():
+    """-1 in onset_fixed / duration_fixed leaves that gene on its bounds; any other negative is
+    one clear line."""
+    from swing_mjx import controls, objectives
+
+    cfg = config.load(overrides=["optimiser.onset_fixed=[0, -1, -1, -1]", "optimiser.duration_fixed=[-1, -1, -1, 0]"])
+    lo, hi = controls.bounds(objectives.get("speed").controls, cfg.optimiser)
+    assert np.allclose(lo, 0.0)
+    assert np.allclose(hi, [0.0, 0.25, 0.25, 0.25, 0.4, 0.4, 0.4, 0.0])
+    with pytest.raises(config.ConfigError, match="duration_fixed"):
+        config.load(overrides=["optimiser.duration_fixed=[0.1, -2, -1, -1]"])
