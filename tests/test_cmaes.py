@@ -104,7 +104,9 @@ def test_one_gene_held_the_others_searched():
     one clear line."""
     from swing_mjx import controls, objectives
 
-    cfg = config.load(overrides=["optimiser.onset_fixed=[0, -1, -1, -1]", "optimiser.duration_fixed=[-1, -1, -1, 0]"])
+    cfg = config.load(
+        overrides=["optimiser.onset_fixed=[0, -1, -1, -1]", "optimiser.duration_fixed=[-1, -1, -1, 0]"]
+    )
     lo, hi = controls.bounds(objectives.get("speed").controls, cfg.optimiser)
     assert np.allclose(lo, 0.0)
     assert np.allclose(hi, [0.0, 0.25, 0.25, 0.25, 0.4, 0.4, 0.4, 0.0])
