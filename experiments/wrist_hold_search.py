@@ -2,14 +2,16 @@
 onsets held (docs/open_elements.md, "Which readings hold the wrist under the paper's onsets").
 
 Takes the rows of a wrist_hold.py CSV whose wrist stayed at or above `--min-wrist` deg up to 0.16 s
-and whose head crossed the ball's plane, nearest the ball first, `--top` of them; builds each
+and whose head crossed the ball's plane, nearest the ball first (with `--any`, crossed or not, the
+best-held wrist first), `--top` of them; builds each
 reading (readings.build_reading) and runs the paper's speed optimisation on all of them at once
 (readings.optimise_readings: one compiled GA over readings x population) with the config's
 `optimiser.onset_fixed` (pass `--set 'optimiser.onset_fixed=[0.0,0.07,0.17,0.16]'`), then writes
 each reading's optimum with every measure of readings.TARGETS and its score.
 
 Usage: python experiments/wrist_hold_search.py wrist_hold.csv [--min-wrist 50] [--top 64] [--pop 64]
-       [--gens 30] [--seed 0] [--set KEY=VALUE ...] [--only KEY=V1,V2 ...] [--out wrist_hold_search.csv]
+       [--gens 30] [--seed 0] [--set KEY=VALUE ...] [--only KEY=V1,V2 ...]
+       [--at-least KEY=V ...] [--any] [--out wrist_hold_search.csv]
 """
 
 import argparse
@@ -25,14 +27,21 @@ with contextlib.redirect_stdout(sys.stderr):
     from swing_mjx import cli, config, geometry, readings, run
 
 
-def candidates(path: str, min_wrist: float, top: int, only: list[str]) -> list[dict]:
+def candidates(
+    path: str, min_wrist: float, top: int, only: list[str], at_least: list[str], any_: bool
+) -> list[dict]:
+    """The rows to search: built, wrist held, the filters met; nearest the ball first, or with
+    `any_` (crossed or not) the best-held wrist first."""
     with open(path) as f:
-        rows = [r for r in csv.DictReader(f) if r["status"] == "crossed"]
+        rows = [r for r in csv.DictReader(f) if r["status"] == "crossed" or (any_ and r["wrist_min_deg"])]
     rows = [r for r in rows if float(r["wrist_min_deg"]) >= min_wrist]
     for o in only:
         key, vals = o.split("=", 1)
         rows = [r for r in rows if r.get(key) in vals.split(",")]
-    rows.sort(key=lambda r: float(r["miss_cm"]))
+    for o in at_least:
+        key, val = o.split("=", 1)
+        rows = [r for r in rows if float(r[key]) >= float(val)]
+    rows.sort(key=(lambda r: -float(r["wrist_min_deg"])) if any_ else (lambda r: float(r["miss_cm"])))
     keys = [k for k in rows[0] if k.startswith("geometry.")] if rows else []
     return [{k.split(".", 1)[1]: float(r[k]) for k in keys} | {"_row": r} for r in rows[:top]]
 
@@ -47,12 +56,16 @@ def main() -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--only", action="append", default=[], help="KEY=V1,V2: only the rows with these values")
+    ap.add_argument("--at-least", action="append", default=[], help="KEY=V: only the rows with KEY >= V")
+    ap.add_argument(
+        "--any", action="store_true", help="crossed the ball's plane or not, best-held wrist first"
+    )
     ap.add_argument("--out", default="wrist_hold_search.csv")
     a = ap.parse_args()
     cli._host_devices()
     cfg = config.load("configs/paper.toml", overrides=a.set)
     ok = []
-    for ch in candidates(a.csv, a.min_wrist, a.top, a.only):
+    for ch in candidates(a.csv, a.min_wrist, a.top, a.only, a.at_least, a.any):
         row = ch.pop("_row")
         try:
             c, b = readings.build_reading(cfg, ch)
