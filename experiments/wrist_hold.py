@@ -53,9 +53,19 @@ def parse_args(argv=None) -> argparse.Namespace:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", default="wrist_hold.csv")
     a = ap.parse_args(argv)
-    a.genes = [float(v) for v in a.genes.split(",")]
+    try:
+        a.genes = [float(v) for v in a.genes.split(",")]
+    except ValueError:
+        ap.error(f"--genes {a.genes!r}: expected 8 numbers separated by commas")
     if len(a.genes) != 8:
         ap.error(f"--genes needs 8 numbers (4 onsets, 4 durations), got {len(a.genes)}")
+    integ, _, dt = a.step.partition(":")
+    try:
+        ok = integ in ("euler", "rk4", "implicitfast") and float(dt) > 0
+    except ValueError:
+        ok = False
+    if not ok:
+        ap.error(f"--step {a.step!r}: expected INTEGRATOR:DT, e.g. rk4:0.001 (euler, rk4 or implicitfast)")
     for g in a.grid:
         if "=" not in g:
             ap.error(f"--grid {g!r}: expected KEY=V1,V2,...")
