@@ -21,12 +21,14 @@ Usage: python experiments/wrist_hold.py --grid KEY=V1,V2,... [--grid ...] [--set
 import argparse
 import csv
 import itertools
+import json
 import multiprocessing as mp
 from pathlib import Path
 
 import numpy as np
 
-from swing_mjx import cli
+from swing_mjx import cli, config
+from swing_mjx.sweeps import points
 
 PAPER = "0,0.07,0.17,0.16,0.4,0.4,0.4,0"
 FIELDS = (
@@ -59,23 +61,24 @@ def parse_args(argv=None) -> argparse.Namespace:
         ap.error(f"--genes {a.genes!r}: expected 8 numbers separated by commas")
     if len(a.genes) != 8:
         ap.error(f"--genes needs 8 numbers (4 onsets, 4 durations), got {len(a.genes)}")
-    integ, _, dt = a.step.partition(":")
+    a.integrator, _, dt = a.step.partition(":")
     try:
-        ok = integ in ("euler", "rk4", "implicitfast") and float(dt) > 0
+        a.dt = float(dt)
     except ValueError:
-        ok = False
-    if not ok:
+        a.dt = 0.0
+    if a.integrator not in ("euler", "rk4", "implicitfast") or a.dt <= 0:
         ap.error(f"--step {a.step!r}: expected INTEGRATOR:DT, e.g. rk4:0.001 (euler, rk4 or implicitfast)")
-    for g in a.grid:
-        if "=" not in g:
-            ap.error(f"--grid {g!r}: expected KEY=V1,V2,...")
+    try:
+        a.axes = [points.parse_axis(g, "--grid") for g in a.grid]
+    except config.ConfigError as e:
+        ap.error(str(e))
     return a
 
 
-def readings(grid: list[str]) -> tuple[list[str], list[tuple[str, ...]]]:
-    keys = [g.split("=", 1)[0] for g in grid]
-    values = [g.split("=", 1)[1].split(",") for g in grid]
-    return keys, list(itertools.product(*values))
+def readings(axes: list[tuple[str, list]]) -> tuple[list[str], list[tuple]]:
+    """The grid's keys and every combination of their values (the sweep's own axis syntax,
+    sweeps/points.py, so a value may be a list or a string)."""
+    return [k for k, _ in axes], list(itertools.product(*(v for _, v in axes)))
 
 
 def crossing(rows: np.ndarray, b) -> dict:
@@ -112,13 +115,12 @@ def hinge_to_tz(b) -> float:
 
 
 def one(job: tuple) -> dict:
-    keys, vals, sets, genes, step, until, horizon = job
-    from swing_mjx import config, controls, model, native, objectives
+    keys, vals, sets, genes, integ, dt, until, horizon = job
+    from swing_mjx import controls, model, native, objectives
     from swing_mjx.simulate import COL
 
-    integ, dt = step.split(":")
     over = list(sets) + [f'sim.integrator="{integ}"', f"sim.dt={dt}"]
-    over += [f"{k}={v}" for k, v in zip(keys, vals, strict=True)]
+    over += [f"{k}={json.dumps(v)}" for k, v in zip(keys, vals, strict=True)]
     row = dict(zip(keys, vals, strict=True))
     try:
         cfg = config.load("configs/paper.toml", overrides=over)
@@ -139,8 +141,8 @@ def one(job: tuple) -> dict:
 def main() -> None:
     a = parse_args()
     cli._host_devices()
-    keys, vals = readings(a.grid)
-    jobs = [(keys, v, a.set, a.genes, a.step, a.until, a.horizon) for v in vals]
+    keys, vals = readings(a.axes)
+    jobs = [(keys, v, a.set, a.genes, a.integrator, a.dt, a.until, a.horizon) for v in vals]
     out = Path(a.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     with mp.get_context("spawn").Pool(a.workers) as pool, out.open("w", newline="") as f:

@@ -76,7 +76,7 @@ def main() -> int:
             continue
         ok.append((row, c, b))
     if not ok:
-        print(f"no reading of {a.csv} holds the wrist at {a.min_wrist} deg and crosses the ball's plane")
+        print(f"no reading of {a.csv} that holds the wrist at {a.min_wrist} deg meets the filters and builds")
         return 2
     print(f"{len(ok)} readings", file=sys.stderr)
     prob = run.make_problem(ok[0][1])
@@ -93,13 +93,13 @@ def main() -> int:
         keep = {k: row[k] for k in row if k.startswith("geometry.") or k == "wrist_min_deg"}
         rep = r["report"]
         miss = 100 * rep.get("miss_distance_m", 0.0)
-        res = {
+        head = {
             "fitness": r["fitness"],
             "status": rep["status"],
             "miss_cm": miss,
             "checks": rep.get("checks_passed"),
         }
-        out.append(keep | res | m | {"score": readings.score(m)} | r["variables"])
+        out.append(keep | head | m | {"score": readings.score(m)} | r["variables"])
     out.sort(key=lambda r: -r["fitness"])
     Path(a.out).parent.mkdir(parents=True, exist_ok=True)
     with open(a.out, "w", newline="") as f:
