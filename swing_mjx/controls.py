@@ -24,8 +24,9 @@ from . import config
 from .names import JOINTS
 
 
-def _gene(size: int, unit: str, bounds: str) -> Any:
-    return field(metadata={"size": size, "unit": unit, "bounds": bounds})
+def _gene(size: int, unit: str, bounds: str, held: str = "") -> Any:
+    """A gene: its size, unit, the optimiser key of its bounds and the one that may hold it."""
+    return field(metadata={"size": size, "unit": unit, "bounds": bounds, "held": held})
 
 
 @jax.tree_util.register_dataclass
@@ -33,8 +34,8 @@ def _gene(size: int, unit: str, bounds: str) -> Any:
 class Timing:
     """Onset and duration (s) of each generator (torso, shoulder, arm, wrist): shape (..., 4)."""
 
-    onset: jax.Array = _gene(4, "s", "onset_bounds")
-    duration: jax.Array = _gene(4, "s", "duration_bounds")
+    onset: jax.Array = _gene(4, "s", "onset_bounds", "onset_fixed")
+    duration: jax.Array = _gene(4, "s", "duration_bounds", "duration_fixed")
 
 
 @jax.tree_util.register_dataclass
@@ -42,8 +43,8 @@ class Timing:
 class ScaledTiming:
     """Timing plus the validation run's scales of Tm and omega_max (shape (...,))."""
 
-    onset: jax.Array = _gene(4, "s", "onset_bounds")
-    duration: jax.Array = _gene(4, "s", "duration_bounds")
+    onset: jax.Array = _gene(4, "s", "onset_bounds", "onset_fixed")
+    duration: jax.Array = _gene(4, "s", "duration_bounds", "duration_fixed")
     tm_scale: jax.Array = _gene(1, "-", "tm_scale_bounds")
     omega_scale: jax.Array = _gene(1, "-", "omega_scale_bounds")
 
@@ -66,9 +67,9 @@ def bounds(cls: type, opt: config.Optimiser) -> tuple[np.ndarray, np.ndarray]:
     lo: list[float] = []
     hi: list[float] = []
     for f in dataclasses.fields(cls):
-        name = f.metadata["bounds"]
-        b = getattr(opt, name)
-        held = getattr(opt, name.replace("_bounds", "_fixed"), ()) or (-1.0,) * f.metadata["size"]
+        b = getattr(opt, f.metadata["bounds"])
+        held = f.metadata["held"] and getattr(opt, f.metadata["held"])
+        held = held or (-1.0,) * f.metadata["size"]
         lo += [b[0] if x < 0 else x for x in held]
         hi += [b[1] if x < 0 else x for x in held]
     return np.asarray(lo), np.asarray(hi)
