@@ -11,11 +11,25 @@ step-size adaptation, with the `h_sigma` stall). Maximises; a non-finite fitness
 
 Explicit state in and out, PRNG key first, like optimiser.py: `init(key, params, pop)`,
 `ask(key, state, params)`, `tell(state, x, f, params)`. The state also keeps the last
-generation (`pop`, `fit`) and the best member seen, as the GA's does.
+generation (`pop`, `fit`) and the best member seen, as the GA's does, and each generation's best
+and median fitness over the last `history` generations, which the stopping tests read.
+
+`stops(state, params)` is Hansen's set of stopping tests (Hansen 2009, "Benchmarking a BI-population
+CMA-ES on the BBOB-2009 function testbed", sec. 2; the tutorial's appendix B.3), in `STOP_TESTS`
+order, each True where it holds: TolX (every coordinate's step and the path below `tol_x`, in the
+unit box), TolFun (this generation's fitness and the last `flat` generations' bests within
+`tol_fun`), TolHistFun (the last `flat` bests alone within `tol_fun`), NoEffectAxis (a tenth of a
+step along the principal axis `age mod n` leaves the mean as it is), NoEffectCoord (a fifth of a
+step along any coordinate does), ConditionCov (the covariance's condition number above what the
+float type resolves: 1e14 in float64, 1/eps in float32), Stagnation (over the last `history`
+generations the median of the newest 30 % of the bests and of the medians no better than the
+oldest 30 %'s). `flat` = 10 + ceil(30 n / lambda) and `history` = 120 + ceil(30 n / lambda) are
+Hansen's lengths. None fires before `flat` generations.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import jax
@@ -28,7 +42,11 @@ class CMAParams:
     lo: jax.Array  # (n,) lower bounds
     hi: jax.Array  # (n,) upper bounds
     sigma0: jax.Array  # initial step, as a fraction of each variable's range
+    tol_x: jax.Array  # TolX, in the unit box
+    tol_fun: jax.Array  # TolFun and TolHistFun, in the fitness's unit
     mu: int = field(default=2, metadata=dict(static=True))
+    flat: int = field(default=20, metadata=dict(static=True))  # generations TolFun looks back
+    history: int = field(default=130, metadata=dict(static=True))  # generations Stagnation looks back
 
 
 @jax.tree_util.register_dataclass
@@ -44,10 +62,52 @@ class CMAState:
     cov: jax.Array  # (n, n)
     p_sigma: jax.Array  # (n,)
     p_c: jax.Array  # (n,)
+    age: jax.Array  # generations told since this search began (a restart's own count)
+    recent_best: jax.Array  # (history,) each generation's best fitness, at age mod history
+    recent_median: jax.Array  # (history,) each generation's median fitness
 
 
-def params(lo, hi, sigma0: float, pop: int) -> CMAParams:
-    return CMAParams(lo=jnp.asarray(lo), hi=jnp.asarray(hi), sigma0=jnp.asarray(sigma0), mu=max(1, pop // 2))
+STOP_TESTS = ("TolX", "TolFun", "TolHistFun", "NoEffectAxis", "NoEffectCoord", "ConditionCov", "Stagnation")
+
+
+def lookback(n: int, pop: int) -> tuple[int, int]:
+    """Hansen's (flat, history) generation counts for `n` variables and `pop` members."""
+    extra = math.ceil(30 * n / pop)
+    return 10 + extra, 120 + extra
+
+
+def params(lo, hi, sigma0: float, pop: int, tol_x: float = 1e-6, tol_fun: float = 1e-4) -> CMAParams:
+    flat, history = lookback(len(lo), pop)
+    return CMAParams(
+        lo=jnp.asarray(lo),
+        hi=jnp.asarray(hi),
+        sigma0=jnp.asarray(sigma0),
+        tol_x=jnp.asarray(tol_x),
+        tol_fun=jnp.asarray(tol_fun),
+        mu=max(1, pop // 2),
+        flat=flat,
+        history=history,
+    )
+
+
+def state_shapes(pop: int, n: int) -> dict[str, tuple]:
+    """Every CMAState field's shape for `pop` members of `n` variables."""
+    history = lookback(n, pop)[1]
+    return {
+        "pop": (pop, n),
+        "fit": (pop,),
+        "best_x": (n,),
+        "best_f": (),
+        "gen": (),
+        "mean": (n,),
+        "sigma": (),
+        "cov": (n, n),
+        "p_sigma": (n,),
+        "p_c": (n,),
+        "age": (),
+        "recent_best": (history,),
+        "recent_median": (history,),
+    }
 
 
 def _constants(n: int, mu: int):
@@ -88,6 +148,9 @@ def init(key: jax.Array, p: CMAParams, pop_size: int) -> CMAState:
         cov=jnp.eye(n, dtype=dt),
         p_sigma=jnp.zeros(n, dt),
         p_c=jnp.zeros(n, dt),
+        age=jnp.zeros((), jnp.int32),
+        recent_best=jnp.full(p.history, -jnp.inf, dt),
+        recent_median=jnp.full(p.history, -jnp.inf, dt),
     )
 
 
@@ -99,9 +162,20 @@ def ask(key: jax.Array, st: CMAState, p: CMAParams) -> jax.Array:
     return _from_box(st.mean + st.sigma * y, p)
 
 
+def _recorded(st: CMAState, f: jax.Array, p: CMAParams) -> tuple[jax.Array, jax.Array]:
+    """The rings of generation bests and medians with this generation's (finite members) added."""
+    ok = f > -jnp.inf
+    best = jnp.max(f)
+    median = jnp.nanmedian(jnp.where(ok, f, jnp.nan))
+    median = jnp.where(jnp.any(ok), median, -jnp.inf)
+    slot = st.age % p.history
+    return st.recent_best.at[slot].set(best), st.recent_median.at[slot].set(median)
+
+
 def tell(st: CMAState, x: jax.Array, f: jax.Array, p: CMAParams) -> CMAState:
     """Record the evaluated generation `x` (fitness `f`) and adapt the distribution. The first
-    call (generation 0, uniform draws) only keeps the best and centres the mean on the best `mu`."""
+    call of a search (`age` 0: uniform draws, or a restart's first draws) only keeps the best and
+    centres the mean on the best `mu`."""
     n = x.shape[1]
     w, mu_eff, c_s, d_s, c_c, c_1, c_mu, chi_n = _constants(n, p.mu)
     f = jnp.where(jnp.isfinite(f), f, -jnp.inf)
@@ -109,14 +183,14 @@ def tell(st: CMAState, x: jax.Array, f: jax.Array, p: CMAParams) -> CMAState:
     i = order[0]
     better = f[i] > st.best_f
     u = _to_box(x[order], p)
-    first = st.gen == 0
+    first = st.age == 0
     y = (u - st.mean) / st.sigma  # (mu, n)
     y_w = w @ y
     d2, b = jnp.linalg.eigh(st.cov)
     inv_sqrt = (b / jnp.sqrt(jnp.maximum(d2, 1e-20))) @ b.T
     p_s = (1.0 - c_s) * st.p_sigma + jnp.sqrt(c_s * (2.0 - c_s) * mu_eff) * (inv_sqrt @ y_w)
     norm_ps = jnp.linalg.norm(p_s)
-    h_s = norm_ps / jnp.sqrt(1.0 - (1.0 - c_s) ** (2.0 * st.gen)) < (1.4 + 2.0 / (n + 1.0)) * chi_n
+    h_s = norm_ps / jnp.sqrt(1.0 - (1.0 - c_s) ** (2.0 * st.age)) < (1.4 + 2.0 / (n + 1.0)) * chi_n
     h_s = h_s.astype(x.dtype)
     p_c = (1.0 - c_c) * st.p_c + h_s * jnp.sqrt(c_c * (2.0 - c_c) * mu_eff) * y_w
     rank_mu = (y * w[:, None]).T @ y
@@ -126,28 +200,87 @@ def tell(st: CMAState, x: jax.Array, f: jax.Array, p: CMAParams) -> CMAState:
         + c_mu * rank_mu
     )
     sigma = st.sigma * jnp.exp((c_s / d_s) * (norm_ps / chi_n - 1.0))
-    adapted = CMAState(
+    recent_best, recent_median = _recorded(st, f, p)
+    common = dict(
         pop=x,
         fit=f,
         best_x=jnp.where(better, x[i], st.best_x),
         best_f=jnp.where(better, f[i], st.best_f),
         gen=st.gen + 1,
-        mean=st.mean + st.sigma * y_w,
-        sigma=sigma,
-        cov=0.5 * (cov + cov.T),
-        p_sigma=p_s,
-        p_c=p_c,
+        age=st.age + 1,
+        recent_best=recent_best,
+        recent_median=recent_median,
     )
-    centred = CMAState(
-        pop=x,
-        fit=f,
-        best_x=adapted.best_x,
-        best_f=adapted.best_f,
-        gen=st.gen + 1,
-        mean=w @ u,
-        sigma=st.sigma,
-        cov=st.cov,
-        p_sigma=st.p_sigma,
-        p_c=st.p_c,
+    adapted = CMAState(
+        **common, mean=st.mean + st.sigma * y_w, sigma=sigma, cov=0.5 * (cov + cov.T), p_sigma=p_s, p_c=p_c
     )
+    centred = CMAState(**common, mean=w @ u, sigma=st.sigma, cov=st.cov, p_sigma=st.p_sigma, p_c=st.p_c)
     return jax.tree_util.tree_map(lambda a, c: jnp.where(first, c, a), adapted, centred)
+
+
+def restarted(st: CMAState, key: jax.Array, p: CMAParams) -> CMAState:
+    """A fresh search in place of `st`: the mean drawn uniformly in the box, the initial step, the
+    identity covariance, empty paths and history, its own best forgotten (`gen` goes on)."""
+    n, dt = st.mean.shape[0], st.mean.dtype
+    return CMAState(
+        pop=st.pop,
+        fit=st.fit,
+        best_x=st.best_x,
+        best_f=jnp.full((), -jnp.inf, dt),
+        gen=st.gen,
+        mean=jax.random.uniform(key, (n,), dt),
+        sigma=jnp.asarray(p.sigma0, dt),
+        cov=jnp.eye(n, dtype=dt),
+        p_sigma=jnp.zeros(n, dt),
+        p_c=jnp.zeros(n, dt),
+        age=jnp.zeros((), jnp.int32),
+        recent_best=jnp.full(p.history, -jnp.inf, dt),
+        recent_median=jnp.full(p.history, -jnp.inf, dt),
+    )
+
+
+def _back(ring: jax.Array, age: jax.Array, back: jax.Array) -> jax.Array:
+    """Entries of a ring written at `age mod len`, `back` generations before the newest."""
+    return ring[(age - 1 - back) % ring.shape[0]]
+
+
+def _stagnated(st: CMAState, p: CMAParams) -> jax.Array:
+    """Hansen's Stagnation: the newest 30 % of the bests and of the medians no better (by their
+    medians) than the oldest 30 % of the last `history` generations."""
+    newest = jnp.arange(max(1, (3 * p.history) // 10))
+    oldest = p.history - 1 - newest
+    no_gain = [
+        jnp.median(_back(r, st.age, newest)) <= jnp.median(_back(r, st.age, oldest))
+        for r in (st.recent_best, st.recent_median)
+    ]
+    return (st.age >= p.history) & no_gain[0] & no_gain[1]
+
+
+def stops(st: CMAState, p: CMAParams) -> jax.Array:
+    """Hansen's stopping tests on `st` (module docstring), a bool per name of `STOP_TESTS`."""
+    n = st.mean.shape[0]
+    d2, b = jnp.linalg.eigh(st.cov)
+    d2 = jnp.maximum(d2, 0.0)
+    flat_bests = _back(st.recent_best, st.age, jnp.arange(p.flat))
+    ok = st.fit > -jnp.inf
+    fit_range = jnp.max(st.fit) - jnp.min(jnp.where(ok, st.fit, jnp.inf))
+    hist_range = jnp.max(flat_bests) - jnp.min(flat_bests)
+    tol_x = jnp.all(st.sigma * jnp.sqrt(jnp.diag(st.cov)) < p.tol_x) & jnp.all(
+        st.sigma * jnp.abs(st.p_c) < p.tol_x
+    )
+    axis = st.age % n
+    along_axis = st.mean + 0.1 * st.sigma * jnp.sqrt(d2[axis]) * b[:, axis]
+    along_coord = st.mean + 0.2 * st.sigma * jnp.sqrt(jnp.diag(st.cov))
+    limit = 1e14 if st.cov.dtype == jnp.float64 else 1.0 / float(jnp.finfo(st.cov.dtype).eps)
+    tests = jnp.stack(
+        [
+            tol_x,
+            (fit_range < p.tol_fun) & (hist_range < p.tol_fun),
+            hist_range < p.tol_fun,
+            jnp.all(along_axis == st.mean),
+            jnp.any(along_coord == st.mean),
+            jnp.max(d2) > limit * jnp.maximum(jnp.min(d2), 1e-30),
+            _stagnated(st, p),
+        ]
+    )
+    return tests & (st.age >= p.flat)

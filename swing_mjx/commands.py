@@ -12,6 +12,7 @@ import numpy as np
 
 from . import (
     analysis,
+    cmaes,
     config,
     distributed,
     engines,
@@ -56,18 +57,65 @@ def _polish(prob: run.Problem, best: np.ndarray) -> dict | None:
 
 
 def _save_optimum(out: Path, prob: run.Problem, res: dict, result: dict, traj, best: np.ndarray) -> None:
+    """The run's files, `best.json` last: a directory without it is not a finished run."""
+    (out / "best.json").unlink(missing_ok=True)  # a resumed run's earlier one, until this one is whole
     run.write_history(out / "history.csv", res["history"])
-    run.save_json(out / "best.json", result)
     _log("writing the trajectory, its exports and figures ...")
     swingfiles.write_swing(out, prob, traj, result["report"])
     plots.convergence(res["history"], out, prob.objective.unit)
     if prob.golfer is not None:
         plots.golfer_fit(prob.golfer, traj[0], out)
     pages.run_page(out, result, "optimise")
+    run.save_json(out / "best.json", result)
     _log(
         f"results in {out}/: best.json, history.csv, checkpoint.npz, convergence.png, {swingfiles.SWING_FILES}, "
         "index.html"
     )
+
+
+def _continue_line(e: run.Interrupted, out: Path | None, argv: list[str] | None) -> str:
+    again = " ".join(a for a in (argv or ["swing-mjx", "optimise"]) if a not in ("--force", "--continue"))
+    again += "" if "--resume" in again.split() else " --resume"
+    return f"swing-mjx: stopped by {e.signame} {e.when}, checkpoint in {out}/: continue with `{again}`"
+
+
+def _result(
+    prob: run.Problem, res: dict, best: np.ndarray, fitness: float, rep: dict, polish: dict | None
+) -> dict:
+    """best.json's content: the optimum, its report and how the search ended."""
+    opt = prob.cfg.optimiser
+    result = {
+        "objective": opt.objective,
+        "status": rep["status"],
+        "variables": dict(zip(prob.names, map(float, best))),
+        "fitness": fitness,
+        "ga_fitness": float(res["best_f"]),
+        "generations": int(opt.generations),
+        "generations_run": int(res["history"][-1][0]),
+        "stopped": res["stopped"],
+        "population": int(opt.population),
+        "report": rep,
+    }
+    if hasattr(res["state"], "restarts"):  # restarts.py: how often each of Hansen's tests restarted a search
+        counts = np.asarray(res["state"].restarts).tolist()
+        result["restarts"] = dict(zip(cmaes.STOP_TESTS, map(int, counts)))
+    if polish is not None:
+        result["polish"] = {k: v for k, v in polish.items() if k != "x"}
+    if prob.golfer is not None:
+        result["golfer_fit_r2"] = dict(zip(("torso", "arm", "club"), map(float, prob.golfer.r2)))
+    return result
+
+
+def _report_and_write(prob: run.Problem, res: dict, out: Path | None, as_json: bool) -> None:
+    best, fitness = res["best_x"], float(res["best_f"])
+    polish = _polish(prob, best)
+    if polish is not None and polish["improved"]:
+        best, fitness = polish["x"], polish["fitness"]
+    rep, traj = analysis.analyse(prob, best, fitness, _log)  # the search's fitness of `best`
+    result = _result(prob, res, best, fitness, rep, polish)
+    print(report.to_json(result) if as_json else report.format_result(result), flush=True)
+    if out is not None:
+        _save_optimum(out, prob, res, result, traj, best)
 
 
 def optimise(
@@ -84,43 +132,15 @@ def optimise(
         res = run.optimise(
             prob, out, resume, log=_log if writer else lambda s: None, write=writer, step_fns=steps, cold=True
         )
+        if not writer:  # process 0 reports and writes
+            return 0
+        ckpt = None if out is None else out / run.CHECKPOINT
+        with run.Signals(out is not None, writing=int(res["history"][-1][0]), checkpoint=ckpt):
+            _report_and_write(prob, res, out, as_json)
     except run.Interrupted as e:
         if writer:
-            again = " ".join(
-                a for a in (argv or ["swing-mjx", "optimise"]) if a not in ("--force", "--continue")
-            )
-            again += "" if "--resume" in again.split() else " --resume"
-            _log(
-                f"swing-mjx: stopped by {e.signame} after generation {e.gen}, checkpoint in {out}/: continue with `{again}`"
-            )
+            _log(_continue_line(e, out, argv))
         return run.EXIT_INTERRUPTED
-    if not writer:  # process 0 reports and writes
-        return 0
-    best, fitness = res["best_x"], float(res["best_f"])
-    polish = _polish(prob, best)
-    if polish is not None and polish["improved"]:
-        best, fitness = polish["x"], polish["fitness"]
-    rep, traj = analysis.analyse(prob, best, fitness, _log)  # the search's fitness of `best`
-    opt = cfg.optimiser
-    result = {
-        "objective": opt.objective,
-        "status": rep["status"],
-        "variables": dict(zip(prob.names, map(float, best))),
-        "fitness": fitness,
-        "ga_fitness": float(res["best_f"]),
-        "generations": int(opt.generations),
-        "generations_run": int(res["history"][-1][0]),
-        "stopped": "plateau" if int(res["history"][-1][0]) < int(opt.generations) else "generations",
-        "population": int(opt.population),
-        "report": rep,
-    }
-    if polish is not None:
-        result["polish"] = {k: v for k, v in polish.items() if k != "x"}
-    if prob.golfer is not None:
-        result["golfer_fit_r2"] = dict(zip(("torso", "arm", "club"), map(float, prob.golfer.r2)))
-    print(report.to_json(result) if as_json else report.format_result(result), flush=True)
-    if out is not None:
-        _save_optimum(out, prob, res, result, traj, best)
     return 0
 
 

@@ -286,7 +286,18 @@ class Optimiser:
     objective: str = _f("speed", "a name in objectives.OBJECTIVES")
     strategy: str = _f("ga", "a name in strategies.STRATEGIES")
     engine: str = _f("mjx", "a name in engines.ENGINES")
-    cma_sigma0: float = _f(0.3, "fraction of each variable's range (cmaes)", lambda v: 0 < v <= 1)
+    cma_sigma0: float = _f(0.3, "fraction of each variable's range (cmaes, restarts)", lambda v: 0 < v <= 1)
+    # Hansen's TolX and TolFun (cmaes.py): a CMA-ES search has converged below these
+    cma_tol_x: float = _f(1e-5, "fraction of each variable's range (cmaes, restarts)", _pos)
+    cma_tol_fun: float = _f(1e-3, "fitness units (cmaes, restarts)", _pos)
+    # restarts.py: the population in restart_instances groups, one CMA-ES each; the run has
+    # converged once restart_agree searches ended within restart_agree_tol of the best
+    restart_instances: int = _f(4, "CMA-ES searches side by side (restarts)", lambda v: v >= 1)
+    restart_agree: int = _f(2, "searches (restarts)", lambda v: v >= 1)
+    restart_agree_tol: float = _f(0.02, "fitness units (restarts)", _nonneg)
+    # the GA's Spread test: converged once every variable's spread is below this (0: off, the
+    # default, so the paper's GA runs its whole budget as it always has)
+    ga_spread_tol: float = _f(0.0, "fraction of each variable's range (ga; 0: off)", _nonneg)
     population: int = _f(512, "-", lambda v: v >= 4)
     generations: int = _f(100, "-", lambda v: v >= 1)
     elite: int = _f(4, "-", _nonneg)
@@ -450,6 +461,12 @@ def _check(cfg: Config) -> Config:
             f"passive.wrist_min_deg {pas.wrist_min_deg} (got {pas.wrist_max_deg!r})"
         )
     opt = cfg.optimiser
+    for key, pop in (("optimiser.population", opt.population), ("sweep.population", cfg.sweep.population)):
+        if opt.strategy == "restarts" and (pop % opt.restart_instances or pop // opt.restart_instances < 4):
+            raise ConfigError(
+                f"config key 'optimiser.restart_instances': must divide {key} {pop} into groups of "
+                f"at least 4 members (got {opt.restart_instances!r})"
+            )
     for k in ("elite", "tournament"):
         if getattr(opt, k) >= opt.population:
             raise ConfigError(

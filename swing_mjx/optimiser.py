@@ -26,6 +26,7 @@ class GAParams:
     mutation_rate: jax.Array  # per-gene probability
     mutation_decay: jax.Array  # b in (1 - g/G)^b
     generations: jax.Array  # G, for the decay
+    spread_tol: jax.Array = 0.0  # Spread: converged below this spread (fraction of each range; 0 off)
     elite: int = field(default=2, metadata=dict(static=True))
     tournament: int = field(default=3, metadata=dict(static=True))
 
@@ -81,6 +82,18 @@ def ask(key: jax.Array, state: GAState, params: GAParams) -> jax.Array:
         top = jnp.argsort(-fit)[: params.elite]
         child = child.at[: params.elite].set(state.pop[top])
     return child
+
+
+STOP_TESTS = ("Spread",)
+
+
+def stops(state: GAState, params: GAParams) -> jax.Array:
+    """`Spread`: every variable's standard deviation over the generation below `spread_tol` of its
+    range (variables held fixed, with no range, aside): the population has collapsed onto one
+    point, and the mutation no longer moves it far enough to find another."""
+    span = params.hi - params.lo
+    spread = jnp.where(span > 0, jnp.std(state.pop, axis=0) / jnp.where(span > 0, span, 1.0), 0.0)
+    return jnp.stack([(params.spread_tol > 0) & (jnp.max(spread) < params.spread_tol) & (state.gen > 1)])
 
 
 def tell(state: GAState, x: jax.Array, f: jax.Array) -> GAState:

@@ -227,11 +227,20 @@ def format_result(result: dict) -> str:
     """An optimisation's result: its best swing's report, and for a validation run the recovered
     scales and the golfer fit's R^2."""
     text = format_report(result["report"])
-    if result.get("stopped") == "plateau":
+    stopped = result.get("stopped", "generations")
+    if stopped != "generations":
+        why = (
+            "optimiser.plateau_generations, plateau_tolerance"
+            if stopped == "plateau"
+            else f"the strategy's test {stopped}"
+        )
         text += (
             f"\nconverged          stopped after generation {result['generations_run']} of {result['generations']} "
-            "(optimiser.plateau_generations, plateau_tolerance)"
+            f"({why})"
         )
+    if result.get("restarts"):
+        fired = ", ".join(f"{k} {n}" for k, n in result["restarts"].items() if n) or "none"
+        text += f"\nrestarts           {sum(result['restarts'].values())} ({fired})"
     v = result.get("variables", {})
     if "tm_scale" in v:
         text += f"\nrecovered scales   Tm x{v['tm_scale']:.3f}, omega_max x{v['omega_scale']:.3f}"

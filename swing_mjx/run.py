@@ -312,8 +312,8 @@ def load_checkpoint(path: Path, cfg: config.Config) -> tuple[Any, list[list[floa
         raise bad(f"saved under a different config: {', '.join(differ)} differ")
     obj = objectives.get(cfg.optimiser.objective)
     lo, hi = controls.bounds(obj.controls, cfg.optimiser)
-    p, n = int(cfg.optimiser.population), len(lo)
-    shapes = strat.shapes(p, n)
+    n = len(lo)
+    shapes = strat.shapes(cfg.optimiser, n)
     for k, shape in shapes.items():
         if a[k].shape != shape:
             raise bad(f"'{k}' has shape {a[k].shape}, this run needs {shape}")
@@ -334,8 +334,9 @@ def load_checkpoint(path: Path, cfg: config.Config) -> tuple[Any, list[list[floa
             f"history has shape {hist.shape}, {int(gen)} generations need ({int(gen)}, {len(HIST_COLS)})"
         )
     for k in set(shapes) - {"pop", "fit", "best_x", "best_f", "gen"}:
-        if not np.all(np.isfinite(a[k])):
-            raise bad(f"'{k}' holds non-finite values")
+        # -inf: "none yet" (a CMA-ES's history before it has one)
+        if np.any(np.isnan(a[k]) | (a[k] == np.inf)):
+            raise bad(f"'{k}' holds NaN or +inf values")
     state = strat.state_type(**{k: jnp.asarray(a[k]) for k in shapes})
     return state, [list(r) for r in hist]
 
@@ -373,6 +374,32 @@ class _Loop:
     timed: list  # durations of generations that compiled nothing (for time left)
 
 
+def stop_test(prob: Problem) -> Callable[[Any], str | None]:
+    """The name of the first of the strategy's own convergence tests (`strategies.Strategy.stops`)
+    that holds for a state, or None."""
+    opt = prob.cfg.optimiser
+    strat = strategies.get(opt.strategy)
+    gp = strat.make_params(opt, prob.lo, prob.hi)
+    fired = jax.jit(lambda st: strat.stops(st, gp))
+
+    def first(state) -> str | None:
+        hits = np.asarray(fired(state))
+        return strat.tests[int(np.argmax(hits))] if hits.any() else None
+
+    return first
+
+
+def _stopped_by(prob: Problem, test: Callable, state, hist: list) -> str | None:
+    """What ends the run after this generation: the strategy's own test, else the plateau rule."""
+    return test(state) or ("plateau" if plateau(hist, prob.cfg.optimiser) is not None else None)
+
+
+def _stop_line(name: str, g: int, gens: int, hist: list, opt: config.Optimiser) -> str:
+    if name == "plateau":
+        return _plateau_line(g, gens, plateau(hist, opt), opt)
+    return f"converged: the strategy's test {name} holds (strategies.py): stopping after generation {g} of {gens}"
+
+
 def _start(prob: Problem, ckpt: Path | None, log: Callable[[str], None]) -> tuple:
     """The state, history and first generation to run: afresh, or from the checkpoint `ckpt`
     (past the last generation where it has run them all or has converged)."""
@@ -385,8 +412,8 @@ def _start(prob: Problem, ckpt: Path | None, log: Callable[[str], None]) -> tupl
     g0 = int(state.gen)
     if g0 > gens:
         log(f"the checkpoint has run all {gens} generations: nothing left to run")
-    elif plateau(hist, opt) is not None:
-        log(_plateau_line(g0 - 1, gens, plateau(hist, opt), opt) + ": nothing left to run")
+    elif (name := _stopped_by(prob, stop_test(prob), state, hist)) is not None:
+        log(_stop_line(name, g0 - 1, gens, hist, opt) + ": nothing left to run")
         g0 = gens + 1
     return state, hist, g0
 
@@ -438,21 +465,27 @@ EXIT_INTERRUPTED = 75  # a run stopped by SIGTERM/SIGINT after checkpointing (sy
 
 
 class Interrupted(Exception):
-    """A run stopped on a signal after its generation `gen`, its checkpoint written."""
+    """A run stopped on a signal after its generation `gen` (`writing`: while its results were
+    written, the search done), its checkpoint written."""
 
-    def __init__(self, gen: int, signame: str, checkpoint: Path | None):
-        super().__init__(f"{signame} after generation {gen}")
+    def __init__(self, gen: int, signame: str, checkpoint: Path | None, writing: bool = False):
+        self.when = f"while writing the results of generation {gen}" if writing else f"after generation {gen}"
+        super().__init__(f"{signame} {self.when}")
         self.gen, self.signame, self.checkpoint = gen, signame, checkpoint
 
 
 class Signals:
     """SIGTERM (a cluster's notice before it kills a job; SLURM: `--signal`) and SIGINT, caught for
-    the life of a checkpointed run: the generation in hand finishes, then the run stops."""
+    the life of a checkpointed run: the generation in hand finishes, then the run stops. With
+    `writing` (the generation the search ended on), for the writing of its results: the signal
+    raises `Interrupted` at once, so no file after it is written and `best.json` (written last)
+    is not there to make the run look finished."""
 
-    def __init__(self, active: bool):
+    def __init__(self, active: bool, writing: int | None = None, checkpoint: Path | None = None):
         self.active = active and threading.current_thread() is threading.main_thread()
         self.got: str | None = None
         self.old: dict = {}
+        self.writing, self.checkpoint = writing, checkpoint
 
     def __enter__(self) -> Signals:
         if self.active:
@@ -462,10 +495,40 @@ class Signals:
 
     def _catch(self, signum, _frame) -> None:
         self.got = self.got or signal.Signals(signum).name
+        if self.writing is not None:
+            raise Interrupted(self.writing, self.got, self.checkpoint, writing=True)
 
     def __exit__(self, *exc) -> None:
         for sig, h in self.old.items():
             signal.signal(sig, h)
+
+
+def _generations(lp: _Loop, state, ckpt: Path | None, write: bool, stop_after: int | None) -> tuple[Any, str]:
+    """Generations `lp.g0`.. until the budget, a convergence test or `stop_after`, checkpointed
+    to `ckpt` where `write`; the last state and what ended the run."""
+    prob, gens, hist, log = lp.prob, lp.gens, lp.hist, lp.log
+    opt = prob.cfg.optimiser
+    test = stop_test(prob)
+    with Signals(ckpt is not None) as sig:
+        for g in range(lp.g0, gens + 1):
+            state = _generation(lp, g, state)
+            stop = not distributed.agree(sig.got is None)  # any process signalled: all stop here
+            # the same state and history in every process: the same decision
+            converged = _stopped_by(prob, test, state, hist)
+            if converged is not None and g < gens:
+                log(_stop_line(converged, g, gens, hist, opt))
+            last = g == gens or converged is not None
+            if ckpt is not None and write and (g % int(opt.checkpoint_every) == 0 or last or stop):
+                _save_checkpoint(ckpt, state, hist, prob.cfg)
+            if stop and not last:
+                raise Interrupted(g, sig.got or "a signal to another process", ckpt)
+            if converged is not None and g < gens:
+                return state, converged
+            if stop_after is not None and g >= stop_after:
+                break
+    if lp.g0 > gens and hist:  # resumed a finished run: what ended it then
+        return state, _stopped_by(prob, test, state, hist) or "generations"
+    return state, "generations"
 
 
 def optimise(
@@ -479,7 +542,8 @@ def optimise(
     write: bool = True,
     cold: bool | None = None,
 ) -> dict:
-    """Run the GA; returns {'best_x', 'best_f', 'history', 'names', 'state'}.
+    """Run the search; returns {'best_x', 'best_f', 'history', 'names', 'state', 'stopped'}
+    ('stopped': "generations", "plateau" or the name of the strategy's test that ended it).
 
     Checkpoints go under `out` (resume reads them; `write=False`: read, never written, as in every
     process of a distributed run but the first). `base` sets the shaft (traced: a new shaft does
@@ -502,28 +566,14 @@ def optimise(
     t0 = time.time() - (hist[-1][-1] if hist else 0.0)
     cold = step_fns is None if cold is None else cold
     lp = _Loop(prob, gens, g0, base_key, base, first, step, cold, t0, log, hist, [])
-    with Signals(ckpt is not None) as sig:
-        for g in range(g0, gens + 1):
-            state = _generation(lp, g, state)
-            stop = not distributed.agree(sig.got is None)  # any process signalled: all stop here
-            gain = plateau(hist, opt)  # the same history in every process: the same decision
-            if gain is not None and g < gens:
-                log(_plateau_line(g, gens, gain, opt))
-            last = g == gens or gain is not None
-            if ckpt is not None and write and (g % int(opt.checkpoint_every) == 0 or last or stop):
-                _save_checkpoint(ckpt, state, hist, prob.cfg)
-            if stop and not last:
-                raise Interrupted(g, sig.got or "a signal to another process", ckpt)
-            if gain is not None:
-                break
-            if stop_after is not None and g >= stop_after:
-                break
+    state, stopped = _generations(lp, state, ckpt, write, stop_after)
     return {
         "best_x": np.asarray(state.best_x),
         "best_f": float(state.best_f),
         "history": np.asarray(hist),
         "names": prob.names,
         "state": state,
+        "stopped": stopped,
     }
 
 

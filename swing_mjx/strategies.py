@@ -1,12 +1,14 @@
 """The search strategies a run can use, by name (`optimiser.strategy`).
 
 MacKenzie & Sprigings (2009) used "an evolutionary algorithm approach, as generally expressed in
-theory by Michalewicz": `ga` (optimiser.py), the default, for replication. `cmaes` (cmaes.py) is
-an alternative on the same interface, measured against it in docs/strategies.md. Every strategy is
-`init(key, params, pop) -> state`, `ask(key, state, params) -> x`, `tell(state, x, f, params) ->
-state`, with a state holding at least the last generation (`pop`, `fit`), the best member seen
-(`best_x`, `best_f`) and the generations told (`gen`), so the run loop, its history and its
-checkpoints (run.py) read every strategy the same way.
+theory by Michalewicz": `ga` (optimiser.py), kept for replication (configs/paper_ga.toml).
+`cmaes` (cmaes.py) is one CMA-ES; `restarts` (restarts.py), the default, is CMA-ES restarted side by
+side, measured against both in docs/strategies.md. Every strategy is `init(key, params, pop) ->
+state`, `ask(key, state, params) -> x`, `tell(state, x, f, params) -> state`, with a state holding
+at least the last generation (`pop`, `fit`), the best member seen (`best_x`, `best_f`) and the
+generations told (`gen`), so the run loop, its history and its checkpoints (run.py) read every
+strategy the same way. `stops(state, params)` is a bool per name of `tests`: the strategy's own
+convergence tests, read by the run loop after every generation (the first that holds ends the run).
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from typing import Any
 
 import jax.numpy as jnp
 
-from . import cmaes, config, optimiser
+from . import cmaes, config, optimiser, restarts
 
 
 @dataclass(frozen=True)
@@ -29,7 +31,9 @@ class Strategy:
     ask: Callable
     tell: Callable  # (state, x, f, params) -> state
     state_type: type
-    shapes: Callable[[int, int], dict[str, tuple]]  # (pop, n) -> every state field's shape
+    shapes: Callable[[config.Optimiser, int], dict[str, tuple]]  # (opt, n) -> every state field's shape
+    tests: tuple[str, ...]  # the names of `stops`'s tests
+    stops: Callable  # (state, params) -> bool (len(tests),)
 
 
 def _ga_params(opt: config.Optimiser, lo, hi) -> optimiser.GAParams:
@@ -40,12 +44,32 @@ def _ga_params(opt: config.Optimiser, lo, hi) -> optimiser.GAParams:
         mutation_rate=jnp.asarray(opt.mutation_rate),
         mutation_decay=jnp.asarray(opt.mutation_decay),
         generations=jnp.asarray(float(opt.generations)),
+        spread_tol=jnp.asarray(opt.ga_spread_tol),
         elite=int(opt.elite),
         tournament=int(opt.tournament),
     )
 
 
-def _common(p: int, n: int) -> dict[str, tuple]:
+def _cma_params(opt: config.Optimiser, lo, hi) -> cmaes.CMAParams:
+    return cmaes.params(lo, hi, opt.cma_sigma0, int(opt.population), opt.cma_tol_x, opt.cma_tol_fun)
+
+
+def _restart_params(opt: config.Optimiser, lo, hi) -> restarts.RestartParams:
+    return restarts.params(
+        lo,
+        hi,
+        opt.cma_sigma0,
+        int(opt.population),
+        int(opt.restart_instances),
+        int(opt.restart_agree),
+        opt.restart_agree_tol,
+        opt.cma_tol_x,
+        opt.cma_tol_fun,
+    )
+
+
+def _ga_shapes(opt: config.Optimiser, n: int) -> dict[str, tuple]:
+    p = int(opt.population)
     return {"pop": (p, n), "fit": (p,), "best_x": (n,), "best_f": (), "gen": ()}
 
 
@@ -61,19 +85,34 @@ STRATEGIES = {
             optimiser.ask,
             lambda st, x, f, _p: optimiser.tell(st, x, f),
             optimiser.GAState,
-            _common,
+            _ga_shapes,
+            optimiser.STOP_TESTS,
+            optimiser.stops,
         ),
         Strategy(
             "cmaes",
-            "CMA-ES (Hansen's tutorial defaults) in the unit box of the bounds",
-            lambda opt, lo, hi: cmaes.params(lo, hi, opt.cma_sigma0, int(opt.population)),
+            "CMA-ES (Hansen's tutorial defaults) in the unit box of the bounds, stopped by Hansen's tests",
+            _cma_params,
             cmaes.init,
             cmaes.ask,
             cmaes.tell,
             cmaes.CMAState,
-            lambda p, n: (
-                _common(p, n) | {"mean": (n,), "sigma": (), "cov": (n, n), "p_sigma": (n,), "p_c": (n,)}
-            ),
+            lambda opt, n: cmaes.state_shapes(int(opt.population), n),
+            cmaes.STOP_TESTS,
+            cmaes.stops,
+        ),
+        Strategy(
+            "restarts",
+            "CMA-ES restarted side by side: optimiser.restart_instances searches in one population, "
+            "each restarting on Hansen's tests, stopped when optimiser.restart_agree of them agree",
+            _restart_params,
+            restarts.init,
+            restarts.ask,
+            restarts.tell,
+            restarts.RestartState,
+            lambda opt, n: restarts.state_shapes(int(opt.population), n, int(opt.restart_instances)),
+            restarts.STOP_TESTS,
+            restarts.stops,
         ),
     )
 }

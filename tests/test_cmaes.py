@@ -67,12 +67,19 @@ def test_nan_members_never_become_best():
 
 
 def test_registry_names_and_one_line_for_an_unknown_strategy():
-    assert set(strategies.STRATEGIES) == {"ga", "cmaes"}
-    with pytest.raises(config.ConfigError, match="optimiser.strategy: 'pso' is not one of ga, cmaes"):
+    assert set(strategies.STRATEGIES) == {"ga", "cmaes", "restarts"}
+    with pytest.raises(
+        config.ConfigError, match="optimiser.strategy: 'pso' is not one of ga, cmaes, restarts"
+    ):
         strategies.get("pso")
+    opt = config.Optimiser(population=8, restart_instances=2)
     for s in strategies.STRATEGIES.values():
         fields = {f for f in s.state_type.__dataclass_fields__}
-        assert fields == set(s.shapes(8, 3))
+        assert fields == set(s.shapes(opt, 3))
+        gp = s.make_params(opt, np.zeros(3), np.ones(3))
+        st = s.init(jax.random.PRNGKey(0), gp, 8)
+        assert {k: tuple(np.shape(getattr(st, k))) for k in fields} == s.shapes(opt, 3)
+        assert s.stops(st, gp).shape == (len(s.tests),)
 
 
 def test_fixed_onsets_are_held_by_both_strategies():

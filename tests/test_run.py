@@ -419,6 +419,72 @@ def test_sigterm_checkpoints_and_resume_gives_the_uninterrupted_best(
     assert b["report"]["clubhead_velocity_mps"] == a["report"]["clubhead_velocity_mps"]
 
 
+def test_sigterm_while_writing_the_results_leaves_no_finished_run(
+    tiny_cli_run, tmp_path, monkeypatch, capsys
+):
+    """SIGTERM after the search, while the files are written: exit 75 and one line naming
+    `--resume`, no best.json (it is written last), so the directory is not taken for a finished
+    run; resumed, nothing is searched again and the run ends on the uninterrupted best.json."""
+    import os
+    import signal
+
+    from swing_mjx import commands, swingfiles
+
+    out = tmp_path / "run"
+    args = ["optimise", "configs/quick.toml", "--json", "--out", str(out)] + sum(
+        [["--set", s] for s in TINY], []
+    )
+    write_swing = swingfiles.write_swing
+
+    def term_while_writing(*a, **k):
+        os.kill(os.getpid(), signal.SIGTERM)
+        return write_swing(*a, **k)
+
+    monkeypatch.setattr(commands.swingfiles, "write_swing", term_while_writing)
+    assert cli.main(args) == run.EXIT_INTERRUPTED
+    stop = [line for line in capsys.readouterr().err.splitlines() if "stopped by" in line]
+    assert len(stop) == 1 and "SIGTERM while writing the results of generation 4" in stop[0]
+    assert stop[0].endswith("--resume`")
+    assert (out / run.CHECKPOINT).is_file() and not (out / "best.json").exists()
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+    monkeypatch.setattr(commands.swingfiles, "write_swing", write_swing)
+    assert cli.main(args + ["--resume"]) == 0
+    assert "nothing left to run" in capsys.readouterr().err
+    a = json.loads((tiny_cli_run[1] / "best.json").read_text())
+    b = json.loads((out / "best.json").read_text())
+    assert (
+        b["variables"] == a["variables"] and b["fitness"] == a["fitness"] and (out / "index.html").is_file()
+    )
+
+
+def test_restarts_run_names_its_stop_and_resumes_to_the_uninterrupted_result(tmp_path):
+    """CMA-ES restarted side by side through the run loop: a tolerance every search meets at
+    once ends the run with the test Agreement; interrupted after generation 2 and resumed, the
+    same best as uninterrupted."""
+    sets = TINY + [
+        "optimiser.strategy='restarts'",
+        "optimiser.restart_instances=2",
+        "optimiser.generations=6",
+    ]
+    prob = run.make_problem(config.load("configs/quick.toml", sets))
+    steps = run.make_steps(prob)
+    full = run.optimise(prob, tmp_path / "a", step_fns=steps, log=lambda s: None)
+    part = run.optimise(prob, tmp_path / "b", step_fns=steps, log=lambda s: None, stop_after=2)
+    assert int(part["history"][-1][0]) == 2
+    resumed = run.optimise(prob, tmp_path / "b", resume=True, step_fns=steps, log=lambda s: None)
+    assert resumed["best_f"] == full["best_f"] and np.array_equal(resumed["best_x"], full["best_x"])
+    assert full["stopped"] == "generations"
+    # one group of 8 (TolFun may fire after its 40 look-back generations), every end agreeing
+    easy = ["optimiser.cma_tol_fun=1e9", "optimiser.restart_agree_tol=1e9", "optimiser.restart_agree=1"]
+    easy += ["optimiser.restart_instances=1", "optimiser.generations=60"]
+    agreed = run.make_problem(config.load("configs/quick.toml", sets + easy), prob.setup)
+    lines = []
+    res = run.optimise(agreed, None, step_fns=run.make_steps(agreed), log=lines.append)
+    assert res["stopped"] == "Agreement" and any("test Agreement holds" in line for line in lines)
+    # the group's 40th tell (generation 0 is its first) fills TolFun's look-back
+    assert int(res["history"][-1][0]) == 39 and int(np.sum(res["state"].restarts)) == 1
+
+
 def test_resume_or_force_without_out_is_refused(capsys):
     for flag in ("--resume", "--force", "--continue"):
         assert cli.main(["optimise", "configs/quick.toml", flag]) == 2

@@ -1,0 +1,198 @@
+"""CMA-ES restarted side by side: `instances` independent CMA-ES searches (cmaes.py) share one
+batched population, each restarting where Hansen's stopping tests say it has converged.
+
+Not in MacKenzie & Sprigings (2009), who used a GA (optimiser.py, kept for replication in
+configs/paper_ga.toml). The default's landscape has several optima (docs/strategies.md): one
+CMA-ES settles on one of them, and which one depends on the seed. Restarts are the classic remedy
+(Auger & Hansen 2005, IPOP; Hansen 2009, BIPOP). Those grow the population at each restart, which
+would change the evaluation's shape and recompile it; here the population's shape never changes.
+The `P` members are `instances` groups of `lambda = P / instances`, one CMA-ES each (`vmap`). After
+every generation each group's stopping tests (`cmaes.stops`) are read; a group where one holds
+records its best (`finals`, the highest `FINALS` kept), counts the test that fired (`restarts`, in
+`cmaes.STOP_TESTS` order) and starts again from a uniform mean at the initial step
+(`cmaes.restarted`), drawn from the state's own key, so a run is a pure function of its seed and
+resumes to the same result.
+
+The run has converged (`stops`, the test `Agreement`) once `agree` searches have ended within
+`agree_tol` of the best seen: the same optimum found from independent starts. Maximises.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import jax
+import jax.numpy as jnp
+
+from . import cmaes
+
+FINALS = 32  # the best ends of converged searches kept (the highest)
+STOP_TESTS = ("Agreement",)
+
+
+@jax.tree_util.register_dataclass
+@dataclass(frozen=True)
+class RestartParams:
+    cma: cmaes.CMAParams  # one group's CMA-ES (its lambda)
+    agree_tol: jax.Array  # fitness units
+    instances: int = field(default=4, metadata=dict(static=True))
+    agree: int = field(default=2, metadata=dict(static=True))
+
+
+@jax.tree_util.register_dataclass
+@dataclass(frozen=True)
+class RestartState:
+    pop: jax.Array  # (P, n) the last generation, group by group
+    fit: jax.Array  # (P,)
+    best_x: jax.Array  # (n,) the best member of every search
+    best_f: jax.Array
+    gen: jax.Array
+    key: jax.Array  # (2,) uint32, draws the restarts' means
+    mean: jax.Array  # (K, n): each group's cmaes.CMAState field, with a leading group axis
+    sigma: jax.Array  # (K,)
+    cov: jax.Array  # (K, n, n)
+    p_sigma: jax.Array  # (K, n)
+    p_c: jax.Array  # (K, n)
+    age: jax.Array  # (K,)
+    recent_best: jax.Array  # (K, history)
+    recent_median: jax.Array  # (K, history)
+    search_best_x: jax.Array  # (K, n) each group's best since its last restart
+    search_best_f: jax.Array  # (K,)
+    restarts: jax.Array  # (len(cmaes.STOP_TESTS),) restarts, by the test that fired
+    finals: jax.Array  # (FINALS,) the highest bests of converged searches, ascending
+
+
+_GROUP_FIELDS = ("mean", "sigma", "cov", "p_sigma", "p_c", "age", "recent_best", "recent_median")
+
+
+def params(
+    lo,
+    hi,
+    sigma0: float,
+    pop: int,
+    instances: int,
+    agree: int,
+    agree_tol: float,
+    tol_x: float,
+    tol_fun: float,
+) -> RestartParams:
+    cma = cmaes.params(lo, hi, sigma0, pop // instances, tol_x, tol_fun)
+    return RestartParams(cma=cma, agree_tol=jnp.asarray(agree_tol), instances=instances, agree=agree)
+
+
+def state_shapes(pop: int, n: int, instances: int) -> dict[str, tuple]:
+    """Every RestartState field's shape for `pop` members of `n` variables in `instances` groups."""
+    group = cmaes.state_shapes(pop // instances, n)
+    batched = {k: (instances, *group[k]) for k in _GROUP_FIELDS}
+    return {
+        "pop": (pop, n),
+        "fit": (pop,),
+        "best_x": (n,),
+        "best_f": (),
+        "gen": (),
+        "key": (2,),
+        **batched,
+        "search_best_x": (instances, n),
+        "search_best_f": (instances,),
+        "restarts": (len(cmaes.STOP_TESTS),),
+        "finals": (FINALS,),
+    }
+
+
+def _groups(st: RestartState, instances: int) -> cmaes.CMAState:
+    """The groups' CMA-ES states, batched along a leading axis."""
+    n = st.pop.shape[1]
+    return cmaes.CMAState(
+        pop=st.pop.reshape(instances, -1, n),
+        fit=st.fit.reshape(instances, -1),
+        best_x=st.search_best_x,
+        best_f=st.search_best_f,
+        gen=jnp.broadcast_to(st.gen, (instances,)),
+        **{k: getattr(st, k) for k in _GROUP_FIELDS},
+    )
+
+
+def _with_groups(st: RestartState, g: cmaes.CMAState, **changes) -> RestartState:
+    fields = {k: getattr(g, k) for k in _GROUP_FIELDS}
+    return RestartState(
+        **{
+            **{k: getattr(st, k) for k in RestartState.__dataclass_fields__},
+            **fields,
+            "search_best_x": g.best_x,
+            "search_best_f": g.best_f,
+            **changes,
+        }
+    )
+
+
+def init(key: jax.Array, p: RestartParams, pop_size: int) -> RestartState:
+    """The first generation: uniform over the bounds, every group's own draws (cmaes.init)."""
+    k_init, k_state = jax.random.split(key)
+    keys = jax.random.split(k_init, p.instances)
+    g = jax.vmap(lambda k: cmaes.init(k, p.cma, pop_size // p.instances))(keys)
+    n = g.pop.shape[-1]
+    dt = g.pop.dtype
+    return RestartState(
+        pop=g.pop.reshape(pop_size, n),
+        fit=g.fit.reshape(pop_size),
+        best_x=g.pop[0, 0],
+        best_f=jnp.full((), -jnp.inf, dt),
+        gen=jnp.zeros((), jnp.int32),
+        key=k_state,
+        **{k: getattr(g, k) for k in _GROUP_FIELDS},
+        search_best_x=g.best_x,
+        search_best_f=g.best_f,
+        restarts=jnp.zeros(len(cmaes.STOP_TESTS), jnp.int32),
+        finals=jnp.full(FINALS, -jnp.inf, dt),
+    )
+
+
+def ask(key: jax.Array, st: RestartState, p: RestartParams) -> jax.Array:
+    g = _groups(st, p.instances)
+    x = jax.vmap(cmaes.ask, in_axes=(0, 0, None))(jax.random.split(key, p.instances), g, p.cma)
+    return x.reshape(st.pop.shape)
+
+
+def _where_groups(done: jax.Array, fresh: cmaes.CMAState, told: cmaes.CMAState) -> cmaes.CMAState:
+    def pick(a, b):
+        return jnp.where(done.reshape(done.shape + (1,) * (a.ndim - 1)), a, b)
+
+    return jax.tree_util.tree_map(pick, fresh, told)
+
+
+def tell(st: RestartState, x: jax.Array, f: jax.Array, p: RestartParams) -> RestartState:
+    """Every group's CMA-ES told its share of `x`, `f`; groups whose stopping tests hold restart."""
+    f = jnp.where(jnp.isfinite(f), f, -jnp.inf)
+    g = _groups(st, p.instances)
+    n = x.shape[1]
+    told = jax.vmap(cmaes.tell, in_axes=(0, 0, 0, None))(
+        g, x.reshape(p.instances, -1, n), f.reshape(p.instances, -1), p.cma
+    )
+    fired = jax.vmap(cmaes.stops, in_axes=(0, None))(told, p.cma)  # (K, tests)
+    done = jnp.any(fired, axis=1)
+    first = jax.nn.one_hot(jnp.argmax(fired, axis=1), fired.shape[1], dtype=jnp.int32)
+    restarts = st.restarts + jnp.sum(first * done[:, None], axis=0)
+    ended = jnp.where(done, told.best_f, -jnp.inf)
+    finals = jnp.sort(jnp.concatenate([st.finals, ended]))[-FINALS:]
+    key, *keys = jax.random.split(st.key, p.instances + 1)
+    fresh = jax.vmap(cmaes.restarted, in_axes=(0, 0, None))(told, jnp.stack(keys), p.cma)
+    i = jnp.argmax(f)
+    better = f[i] > st.best_f
+    return _with_groups(
+        st,
+        _where_groups(done, fresh, told),
+        pop=x,
+        fit=f,
+        best_x=jnp.where(better, x[i], st.best_x),
+        best_f=jnp.where(better, f[i], st.best_f),
+        gen=st.gen + 1,
+        key=key,
+        restarts=restarts,
+        finals=finals,
+    )
+
+
+def stops(st: RestartState, p: RestartParams) -> jax.Array:
+    """`Agreement`: `agree` searches ended within `agree_tol` of the best seen."""
+    agreeing = jnp.sum(st.finals >= st.best_f - p.agree_tol)
+    return jnp.stack([(agreeing >= p.agree) & jnp.isfinite(st.best_f)])
