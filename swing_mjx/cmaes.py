@@ -90,26 +90,6 @@ def params(lo, hi, sigma0: float, pop: int, tol_x: float = 1e-6, tol_fun: float 
     )
 
 
-def state_shapes(pop: int, n: int) -> dict[str, tuple]:
-    """Every CMAState field's shape for `pop` members of `n` variables."""
-    history = lookback(n, pop)[1]
-    return {
-        "pop": (pop, n),
-        "fit": (pop,),
-        "best_x": (n,),
-        "best_f": (),
-        "gen": (),
-        "mean": (n,),
-        "sigma": (),
-        "cov": (n, n),
-        "p_sigma": (n,),
-        "p_c": (n,),
-        "age": (),
-        "recent_best": (history,),
-        "recent_median": (history,),
-    }
-
-
 def _constants(n: int, mu: int):
     w = jnp.log(mu + 0.5) - jnp.log(jnp.arange(1, mu + 1, dtype=float))
     w = w / w.sum()
@@ -132,6 +112,22 @@ def _from_box(u, p: CMAParams):
     return p.lo + jnp.clip(u, 0.0, 1.0) * (p.hi - p.lo)
 
 
+def _fresh_search(mean: jax.Array, p: CMAParams) -> dict[str, jax.Array]:
+    """A search's distribution and history before its first generation: centred on `mean` (in
+    the unit box) at the initial step, the identity covariance, empty paths and history."""
+    n, dt = mean.shape[0], mean.dtype
+    return {
+        "mean": mean,
+        "sigma": jnp.asarray(p.sigma0, dt),
+        "cov": jnp.eye(n, dtype=dt),
+        "p_sigma": jnp.zeros(n, dt),
+        "p_c": jnp.zeros(n, dt),
+        "age": jnp.zeros((), jnp.int32),
+        "recent_best": jnp.full(p.history, -jnp.inf, dt),
+        "recent_median": jnp.full(p.history, -jnp.inf, dt),
+    }
+
+
 def init(key: jax.Array, p: CMAParams, pop_size: int) -> CMAState:
     """The first generation: uniform over the bounds (as the GA's), the search centred on the box."""
     n = p.lo.shape[0]
@@ -143,14 +139,7 @@ def init(key: jax.Array, p: CMAParams, pop_size: int) -> CMAState:
         best_x=pop[0],
         best_f=jnp.full((), -jnp.inf, dt),
         gen=jnp.zeros((), jnp.int32),
-        mean=jnp.full(n, 0.5, dt),
-        sigma=jnp.asarray(p.sigma0, dt),
-        cov=jnp.eye(n, dtype=dt),
-        p_sigma=jnp.zeros(n, dt),
-        p_c=jnp.zeros(n, dt),
-        age=jnp.zeros((), jnp.int32),
-        recent_best=jnp.full(p.history, -jnp.inf, dt),
-        recent_median=jnp.full(p.history, -jnp.inf, dt),
+        **_fresh_search(jnp.full(n, 0.5, dt), p),
     )
 
 
@@ -228,14 +217,7 @@ def restarted(st: CMAState, key: jax.Array, p: CMAParams) -> CMAState:
         best_x=st.best_x,
         best_f=jnp.full((), -jnp.inf, dt),
         gen=st.gen,
-        mean=jax.random.uniform(key, (n,), dt),
-        sigma=jnp.asarray(p.sigma0, dt),
-        cov=jnp.eye(n, dtype=dt),
-        p_sigma=jnp.zeros(n, dt),
-        p_c=jnp.zeros(n, dt),
-        age=jnp.zeros((), jnp.int32),
-        recent_best=jnp.full(p.history, -jnp.inf, dt),
-        recent_median=jnp.full(p.history, -jnp.inf, dt),
+        **_fresh_search(jax.random.uniform(key, (n,), dt), p),
     )
 
 

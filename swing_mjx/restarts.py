@@ -1,8 +1,7 @@
 """CMA-ES restarted side by side: `instances` independent CMA-ES searches (cmaes.py) share one
 batched population, each restarting where Hansen's stopping tests say it has converged.
 
-Not in MacKenzie & Sprigings (2009), who used a GA (optimiser.py, kept for replication in
-configs/paper_ga.toml). The default's landscape has several optima (docs/strategies.md): one
+Not in MacKenzie & Sprigings (2009), who used a GA (optimiser.py, the default, for replication). The default's landscape has several optima (docs/strategies.md): one
 CMA-ES settles on one of them, and which one depends on the seed. Restarts are the classic remedy
 (Auger & Hansen 2005, IPOP; Hansen 2009, BIPOP). Those grow the population at each restart, which
 would change the evaluation's shape and recompile it; here the population's shape never changes.
@@ -78,25 +77,6 @@ def params(
 ) -> RestartParams:
     cma = cmaes.params(lo, hi, sigma0, pop // instances, tol_x, tol_fun)
     return RestartParams(cma=cma, agree_tol=jnp.asarray(agree_tol), instances=instances, agree=agree)
-
-
-def state_shapes(pop: int, n: int, instances: int) -> dict[str, tuple]:
-    """Every RestartState field's shape for `pop` members of `n` variables in `instances` groups."""
-    group = cmaes.state_shapes(pop // instances, n)
-    batched = {k: (instances, *group[k]) for k in _GROUP_FIELDS}
-    return {
-        "pop": (pop, n),
-        "fit": (pop,),
-        "best_x": (n,),
-        "best_f": (),
-        "gen": (),
-        "key": (2,),
-        **batched,
-        "search_best_x": (instances, n),
-        "search_best_f": (instances,),
-        "restarts": (len(cmaes.STOP_TESTS),),
-        "finals": (FINALS,),
-    }
 
 
 def _groups(st: RestartState, instances: int) -> cmaes.CMAState:

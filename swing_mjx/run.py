@@ -400,9 +400,10 @@ def _stop_line(name: str, g: int, gens: int, hist: list, opt: config.Optimiser) 
     return f"converged: the strategy's test {name} holds (strategies.py): stopping after generation {g} of {gens}"
 
 
-def _start(prob: Problem, ckpt: Path | None, log: Callable[[str], None]) -> tuple:
+def _start(prob: Problem, ckpt: Path | None, log: Callable[[str], None], test: Callable) -> tuple:
     """The state, history and first generation to run: afresh, or from the checkpoint `ckpt`
-    (past the last generation where it has run them all or has converged)."""
+    (past the last generation where it has run them all or has converged by `test`,
+    `stop_test`'s)."""
     if ckpt is None or not ckpt.exists():
         return None, [], 0
     opt = prob.cfg.optimiser
@@ -412,7 +413,7 @@ def _start(prob: Problem, ckpt: Path | None, log: Callable[[str], None]) -> tupl
     g0 = int(state.gen)
     if g0 > gens:
         log(f"the checkpoint has run all {gens} generations: nothing left to run")
-    elif (name := _stopped_by(prob, stop_test(prob), state, hist)) is not None:
+    elif (name := _stopped_by(prob, test, state, hist)) is not None:
         log(_stop_line(name, g0 - 1, gens, hist, opt) + ": nothing left to run")
         g0 = gens + 1
     return state, hist, g0
@@ -503,12 +504,13 @@ class Signals:
             signal.signal(sig, h)
 
 
-def _generations(lp: _Loop, state, ckpt: Path | None, write: bool, stop_after: int | None) -> tuple[Any, str]:
-    """Generations `lp.g0`.. until the budget, a convergence test or `stop_after`, checkpointed
-    to `ckpt` where `write`; the last state and what ended the run."""
+def _generations(
+    lp: _Loop, state, ckpt: Path | None, write: bool, stop_after: int | None, test: Callable
+) -> tuple[Any, str]:
+    """Generations `lp.g0`.. until the budget, a convergence test (`test`, `stop_test`'s) or
+    `stop_after`, checkpointed to `ckpt` where `write`; the last state and what ended the run."""
     prob, gens, hist, log = lp.prob, lp.gens, lp.hist, lp.log
     opt = prob.cfg.optimiser
-    test = stop_test(prob)
     with Signals(ckpt is not None) as sig:
         for g in range(lp.g0, gens + 1):
             state = _generation(lp, g, state)
@@ -562,11 +564,12 @@ def optimise(
     ckpt = out / CHECKPOINT if out is not None else None
     if out is not None and write:
         out.mkdir(parents=True, exist_ok=True)
-    state, hist, g0 = _start(prob, ckpt if resume else None, log)
+    test = stop_test(prob)
+    state, hist, g0 = _start(prob, ckpt if resume else None, log, test)
     t0 = time.time() - (hist[-1][-1] if hist else 0.0)
     cold = step_fns is None if cold is None else cold
     lp = _Loop(prob, gens, g0, base_key, base, first, step, cold, t0, log, hist, [])
-    state, stopped = _generations(lp, state, ckpt, write, stop_after)
+    state, stopped = _generations(lp, state, ckpt, write, stop_after, test)
     return {
         "best_x": np.asarray(state.best_x),
         "best_f": float(state.best_f),

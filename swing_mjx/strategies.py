@@ -1,9 +1,9 @@
 """The search strategies a run can use, by name (`optimiser.strategy`).
 
 MacKenzie & Sprigings (2009) used "an evolutionary algorithm approach, as generally expressed in
-theory by Michalewicz": `ga` (optimiser.py), kept for replication (configs/paper_ga.toml).
-`cmaes` (cmaes.py) is one CMA-ES; `restarts` (restarts.py), the default, is CMA-ES restarted side by
-side, measured against both in docs/strategies.md. Every strategy is `init(key, params, pop) ->
+theory by Michalewicz": `ga` (optimiser.py), the default, for replication. `cmaes` (cmaes.py) is
+one CMA-ES; `restarts` (restarts.py) is CMA-ES restarted side by side, measured against both in
+docs/strategies.md. Every strategy is `init(key, params, pop) ->
 state`, `ask(key, state, params) -> x`, `tell(state, x, f, params) -> state`, with a state holding
 at least the last generation (`pop`, `fit`), the best member seen (`best_x`, `best_f`) and the
 generations told (`gen`), so the run loop, its history and its checkpoints (run.py) read every
@@ -13,11 +13,14 @@ convergence tests, read by the run loop after every generation (the first that h
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+import jax
 import jax.numpy as jnp
+import numpy as np
 
 from . import cmaes, config, optimiser, restarts
 
@@ -31,9 +34,15 @@ class Strategy:
     ask: Callable
     tell: Callable  # (state, x, f, params) -> state
     state_type: type
-    shapes: Callable[[config.Optimiser, int], dict[str, tuple]]  # (opt, n) -> every state field's shape
     tests: tuple[str, ...]  # the names of `stops`'s tests
     stops: Callable  # (state, params) -> bool (len(tests),)
+
+    def shapes(self, opt: config.Optimiser, n: int) -> dict[str, tuple]:
+        """Every state field's shape for `opt`'s population of `n` variables, read off the
+        strategy's own `init` (traced, not run)."""
+        gp = self.make_params(opt, np.zeros(n), np.ones(n))
+        state = jax.eval_shape(lambda key: self.init(key, gp, int(opt.population)), jax.random.PRNGKey(0))
+        return {f.name: tuple(getattr(state, f.name).shape) for f in dataclasses.fields(state)}
 
 
 def _ga_params(opt: config.Optimiser, lo, hi) -> optimiser.GAParams:
@@ -68,11 +77,6 @@ def _restart_params(opt: config.Optimiser, lo, hi) -> restarts.RestartParams:
     )
 
 
-def _ga_shapes(opt: config.Optimiser, n: int) -> dict[str, tuple]:
-    p = int(opt.population)
-    return {"pop": (p, n), "fit": (p,), "best_x": (n,), "best_f": (), "gen": ()}
-
-
 STRATEGIES = {
     s.name: s
     for s in (
@@ -85,7 +89,6 @@ STRATEGIES = {
             optimiser.ask,
             lambda st, x, f, _p: optimiser.tell(st, x, f),
             optimiser.GAState,
-            _ga_shapes,
             optimiser.STOP_TESTS,
             optimiser.stops,
         ),
@@ -97,7 +100,6 @@ STRATEGIES = {
             cmaes.ask,
             cmaes.tell,
             cmaes.CMAState,
-            lambda opt, n: cmaes.state_shapes(int(opt.population), n),
             cmaes.STOP_TESTS,
             cmaes.stops,
         ),
@@ -110,7 +112,6 @@ STRATEGIES = {
             restarts.ask,
             restarts.tell,
             restarts.RestartState,
-            lambda opt, n: restarts.state_shapes(int(opt.population), n, int(opt.restart_instances)),
             restarts.STOP_TESTS,
             restarts.stops,
         ),
