@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: run test test-all lint bench clean
+.PHONY: run test test-all lint docs bench clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -22,8 +22,11 @@ test-all: $(STAMP)
 	$(BIN)/python -m pytest -q -m ''
 
 lint: $(STAMP)
-	$(BIN)/ruff check swing_mjx tests experiments
-	$(BIN)/ruff format --check swing_mjx tests experiments
+	$(BIN)/ruff check swing_mjx tests experiments scripts
+	$(BIN)/ruff format --check swing_mjx tests experiments scripts
+
+docs: $(STAMP)
+	$(BIN)/python scripts/check_docs.py --api build/api
 
 bench: $(STAMP)
 	$(BIN)/swing-mjx bench

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# The accelerator check (issue 21, item 6): on a machine with a GPU, the batched evaluation at
+# The accelerator check: on a machine with a GPU, the batched evaluation at
 # P = 1024 to 65,536 against the C engine (up to 4096 members on the host's cores), then a short
 # optimisation of the default config, in well under 5 minutes; one JSON to compare with the CPU
-# figures in the README.
+# figures in docs/performance.md.
 #
 # Usage: bash experiments/gpu_check.sh [OUT_DIR]          (default runs/gpu_check; $OUT on a lent machine)
 # Env:   GPU_CHECK_POPS=1024,4096,16384,65536  GPU_CHECK_NATIVE_MAX=4096  GPU_CHECK_RUN_POP=4096
 #        GPU_CHECK_RUN_GENS=5   (small values test the script on a CPU: tests/test_gpu_check.py)
 set -euo pipefail
+if [[ ${1:-} == -h || ${1:-} == --help ]]; then sed -n "2,/^set /p" "$0" | sed "\$d; s/^# \{0,1\}//"; exit 0; fi
 cd "$(dirname "$0")/.."
 out=${1:-${OUT:-runs/gpu_check}}
 mkdir -p "$out"

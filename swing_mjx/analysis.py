@@ -24,9 +24,7 @@ def config_member(prob: run.Problem) -> np.ndarray:
 rows_summary = jax.jit(simulate.summary_of_rows)
 
 
-def _native_swing(
-    prob: run.Problem, genes, rcfg: config.Config, rb: model.Built
-) -> tuple[dict, float, tuple]:
+def native_swing(prob: run.Problem, genes, rcfg: config.Config, rb: model.Built) -> tuple[dict, float, tuple]:
     """One member on MuJoCo's C engine with the model `rb` of config `rcfg`: its report, fitness
     and (rows, qpos, qvel)."""
     rows, qpos, qvel = native.trajectory(rb, rcfg, genes, rcfg.sim.n_steps)
@@ -49,14 +47,14 @@ def analyse(
     sound report. Progress goes to `log`."""
     sim = prob.cfg.sim
     genes = controls.unravel(prob.objective.controls, np.asarray(x))
-    srep, sf, _ = _native_swing(prob, genes, prob.cfg, prob.setup.built)  # the search's own model
+    srep, sf, _ = native_swing(prob, genes, prob.cfg, prob.setup.built)  # the search's own model
     log(
         f"re-simulating the swing on MuJoCo's C engine ({sim.report_integrator}, dt {1000 * sim.report_dt:g} ms) "
         "for the report ..."
     )
     rcfg = config.merge(prob.cfg, {"sim": {"integrator": sim.report_integrator, "dt": sim.report_dt}})
     rb = model.build(rcfg)
-    rep, _, traj = _native_swing(prob, genes, rcfg, rb)
+    rep, _, traj = native_swing(prob, genes, rcfg, rb)
     rows, qpos, qvel = traj
     search = {"integrator": sim.integrator, "dt_s": sim.dt, "status": srep["status"]}
     if "miss_distance_m" in srep:

@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 
-def _host_devices() -> None:
+def host_devices() -> None:
     """One XLA host device per core, so a population can be sharded over all of them (before jax)."""
     flags = os.environ.get("XLA_FLAGS", "")
     if "xla_force_host_platform_device_count" not in flags:
@@ -335,7 +335,7 @@ def _bench(args, cfg) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    _host_devices()
+    host_devices()
     _compilation_cache()
     from . import commands, config, distributed, geometry, kinematics, run, rundir
 

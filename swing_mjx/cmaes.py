@@ -103,7 +103,7 @@ def _constants(n: int, mu: int):
     return w, mu_eff, c_s, d_s, c_c, c_1, c_mu, chi_n
 
 
-def _to_box(x, p: CMAParams):
+def to_box(x, p: CMAParams):
     span = p.hi - p.lo  # 0 for a variable held fixed (optimiser.onset_fixed): the box's centre
     return jnp.where(span > 0, (x - p.lo) / jnp.where(span > 0, span, 1.0), 0.5)
 
@@ -171,7 +171,7 @@ def tell(st: CMAState, x: jax.Array, f: jax.Array, p: CMAParams) -> CMAState:
     order = jnp.argsort(-f)[: p.mu]
     i = order[0]
     better = f[i] > st.best_f
-    u = _to_box(x[order], p)
+    u = to_box(x[order], p)
     first = st.age == 0
     y = (u - st.mean) / st.sigma  # (mu, n)
     y_w = w @ y

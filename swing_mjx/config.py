@@ -277,7 +277,7 @@ class Ball:
     flight_dt: float = _f(0.01, "s", _pos)
     flight_horizon: float = _f(14.0, "s", _pos)
     # the carry objective: carry minus this x the speed objective's penalties (m/s); 5.7 is this
-    # flight's own slope of carry on clubhead speed at 44-52 m/s (experiments/carry_checks.py)
+    # flight's own slope of carry on clubhead speed at 44-52 m/s (experiments/2026-12-17_carry_checks/carry_checks.py)
     carry_per_mps: float = _f(5.7, "m of carry per m/s of penalty", _nonneg)
 
 
@@ -315,8 +315,8 @@ class Optimiser:
     plateau_tolerance: float = _f(0.01, "fitness units", _nonneg)
     onset_bounds: tuple[float, float] = _f([0.0, 0.25], "s")
     # the four onsets held fixed (torso, shoulder, arm, wrist; [] = all searched, -1 = that one
-    # searched): the paper's optimum has 0, 0.07, 0.17, 0.16 s (issue 17 item 4's test of a
-    # reading), and "M_Torso being activated at t = 0 s" alone is [0, -1, -1, -1]
+    # searched): the paper's optimum has 0, 0.07, 0.17, 0.16 s (the test of a
+    # reading in docs/open_elements.md), and "M_Torso being activated at t = 0 s" alone is [0, -1, -1, -1]
     onset_fixed: tuple[float, ...] = _f([], "s (-1: searched)", _held)
     duration_bounds: tuple[float, float] = _f([0.0, 0.40], "s")
     # the four durations held the same way (0: that generator off)

@@ -10,7 +10,7 @@ directory must be on a file system every host sees (as on a cluster).
 Start each process with `--coordinator HOST:PORT --num-processes N --process-id I`, or with
 `--distributed` under a cluster launcher whose environment JAX reads (SLURM's `srun`, Open MPI's
 `mpirun`, or `JAX_COORDINATOR_ADDRESS` with a launcher that sets the process count and id): see
-`experiments/slurm_optimise.sh`. On CPU the processes talk through gloo collectives.
+`scripts/slurm_optimise.sh`. On CPU the processes talk through gloo collectives.
 
 Before JAX's runtime is started, the processes meet on the coordinator's port (`rendezvous`):
 process 0 listens there and says every few seconds how many it still waits for, the others knock

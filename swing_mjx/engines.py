@@ -8,7 +8,7 @@ same measures, summary and objective (native_search.py; the fitness agrees with 
 0.002 m/s, float64 against float32: tests/test_native_search.py).
 
 Neither is in MacKenzie & Sprigings (2009), whose model was Autolev's equations; the choice is
-one of speed only. On this project's 2-core CPU (README, "Performance") the C engine ran CMA-ES's
+one of speed only. On this project's 2-core CPU (docs/performance.md) the C engine ran CMA-ES's
 64 members 1.3-1.6x faster than MJX, and `make run`'s GA at 512 members 1.08x slower (MJX
 compiles once, then steps a generation faster); on an accelerator MJX is the one that scales. The C engine runs in one process: a run over several processes
 (distributed.py) is MJX's.

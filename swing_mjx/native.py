@@ -32,7 +32,7 @@ def _warn(msg: str) -> None:
 mujoco.set_mju_user_warning(_warn)
 
 
-class _Law:
+class Law:
     """Muscle law and wrist stop in numpy, for one member or a batch (leading axes)."""
 
     def __init__(self, cfg: config.Config, c: controls.Controls):
@@ -60,7 +60,7 @@ def trajectory(
     d = mujoco.MjData(m)
     d.qpos[:], d.qvel[:] = built.qpos_init, built.qvel_init
     oc = outcomes.consts_from(built)
-    law = _Law(cfg, c)
+    law = Law(cfg, c)
 
     def momentum() -> np.ndarray:
         return outcomes.club_momentum(d.cvel, d.xipos, d.subtree_com, oc, xp=np)
@@ -157,7 +157,7 @@ def steps(
     impact."""
     from mujoco import rollout
 
-    law = _Law(cfg, c)
+    law = Law(cfg, c)
     p_size = law.onset.shape[0]
     threads = threads or os.cpu_count() or 1
     datas = [mujoco.MjData(m) for _ in range(threads)]

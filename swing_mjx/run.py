@@ -119,7 +119,7 @@ def scored_summary(prob: Problem, s: simulate.Summary, ball: jax.Array) -> tuple
 
 # "auto": the whole evaluation measured 0.88x as fast with it at 128 members per device (fixed
 # scan), the GA step at 256 per device 1.02x against the old scan (1.2x against the stop rule's
-# loop without it), 1.29x at 512 per device (README "Performance")
+# loop without it), 1.29x at 512 per device (docs/performance.md)
 LOWERING_MIN_PER_DEVICE = 256
 
 

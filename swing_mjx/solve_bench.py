@@ -1,4 +1,4 @@
-"""`swing-mjx bench --solve`: the time to the answer, side by side (issue 21 item 4).
+"""`swing-mjx bench --solve`: the time to the answer, side by side.
 
 What a user waits for is the optimum, not steps per second. Three searches of the config's
 objective from the same seed, each timed from its start (compiles included) generation by

@@ -4,10 +4,7 @@ from the same seeds: the same success rate, and evaluations to the target within
 
 from __future__ import annotations
 
-import subprocess
-import sys
 import warnings
-from pathlib import Path
 
 import jax
 import jax.numpy as jnp
@@ -160,14 +157,6 @@ def test_ga_spread_test_on_a_collapsed_population():
     assert not bool(strat.stops(st, gp)[0])  # uniform draws: a wide spread
     collapsed = jnp.full((8, 3), 0.5) + 1e-5 * jnp.arange(8)[:, None]
     assert bool(strat.stops(strat.tell(st, collapsed, jnp.zeros(8), gp), gp)[0])
-
-
-def test_the_seed_study_script_answers_help():
-    script = (
-        Path(__file__).resolve().parents[1] / "experiments/2026-12-21_restarts_on_the_swing/restart_seeds.py"
-    )
-    out = subprocess.run([sys.executable, str(script), "--help"], capture_output=True, text=True, timeout=120)
-    assert out.returncode == 0 and "SEEDS" in out.stdout.upper()
 
 
 def test_restart_groups_must_divide_the_population():

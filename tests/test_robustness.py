@@ -1,4 +1,4 @@
-"""What a new user hits (issue 18): each case as it was reported, now a clean result."""
+"""What a new user hits: each case as it was reported, now a clean result."""
 
 import csv
 import json

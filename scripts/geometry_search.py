@@ -1,0 +1,166 @@
+"""Search the geometry the paper's text allows: many readings, each re-optimised, scored on targets.
+
+Usage: python scripts/geometry_search.py [CONFIG] [--readings N] [--pop P] [--gens G] [--seed S]
+           [--out docs/readings.csv] [--set key=value ...] [--range key=lo,hi ...] [--choices CSV]
+
+Draws N readings of the open geometry (geometry.py) from the ranges in RANGES (Latin hypercube;
+`--range` narrows one, `--choices` reruns the readings of an earlier CSV), builds each (a reading
+that cannot be built is listed as such),
+runs the paper's speed optimisation on all of them at once (readings.py: one compiled GA over
+readings x population), and scores every optimum on the targets (readings.TARGETS). Writes one CSV
+row per reading: its choices, each target's measure, the score, and why a reading was unusable.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import csv
+import dataclasses
+import os
+import sys
+import time
+
+import numpy as np
+
+with contextlib.redirect_stdout(sys.stderr):
+    from swing_mjx import config, geometry, readings, run
+
+# The whole range each open choice can take that a golfer's top of backswing allows (deg, m).
+# Sz azimuths outside 90-300 deg put the arm's lowest point behind the golfer at the address; the
+# top arm is drawn by its elevation and its angle to Sz (90 = the paper's ab/adduction plane), on the
+# side away from the target.
+# (Sz's tilt and azimuth are in the pose that geometry.shoulder_axis_pose names.)
+RANGES = {
+    "shoulder_axis_tilt_deg": (40.0, 60.0),
+    "shoulder_axis_azimuth_deg": (90.0, 300.0),
+    "top_arm_elevation_deg": (0.0, 50.0),
+    "arm_cone_deg": (70.0, 110.0),
+    "wrist_axis_deg": (-90.0, 90.0),
+    "address_q_arm_deg": (60.0, 120.0),
+    "address_torso_deg": (80.0, 110.0),
+    "ball_offset_x": (-0.10, 0.20),
+}
+
+
+def top_arm_azimuth(sz: np.ndarray, elev: float, cone: float) -> float:
+    """Azimuth (deg) of the top arm at `elev` that makes `cone` deg with `sz` (at the top), of the
+    (usually two) solutions the one pointing farthest away from the target; nan where none points
+    away (x < 0)."""
+    grid = np.arange(-180.0, 180.0, 0.25)
+    dirs = np.array([geometry.direction(elev, p) for p in grid])
+    err = np.degrees(np.arccos(np.clip(dirs @ sz, -1, 1))) - cone
+    hit = np.where(np.sign(err) != np.sign(np.roll(err, -1)))[0]
+    if len(hit) == 0:
+        return float("nan")
+    i = hit[np.argmin(dirs[hit, 0])]
+    return float(grid[i]) if dirs[i, 0] < 0 else float("nan")
+
+
+def choices(row: dict, geo: config.GeometryChoices) -> dict:
+    """A reading's [geometry] keys from a drawn row (`geo`: the config's other [geometry] keys)."""
+    ch = {k: v for k, v in row.items() if k not in ("arm_cone_deg", "ball_offset_x")}
+    sz = geometry.shoulder_axis_at_top(dataclasses.replace(geo, **ch))
+    ch["top_arm_azimuth_deg"] = top_arm_azimuth(sz, row["top_arm_elevation_deg"], row["arm_cone_deg"])
+    ch["ball_offset"] = [row["ball_offset_x"], 0.0, 0.0]
+    return ch
+
+
+def draw(n: int, seed: int) -> list[dict]:
+    rng = np.random.default_rng(seed)
+    keys = list(RANGES)
+    u = (np.argsort(rng.random((len(keys), n)), axis=1).T + rng.random((n, len(keys)))) / n
+    out = []
+    for row in u:
+        out.append({k: float(lo + f * (hi - lo)) for k, (lo, hi), f in zip(keys, RANGES.values(), row)})
+    return out
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("config", nargs="?", default="configs/paper.toml")
+    ap.add_argument("--readings", type=int, default=32, help="readings to draw (besides --choices)")
+    ap.add_argument("--pop", type=int, default=64)
+    ap.add_argument("--gens", type=int, default=10)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out", default="docs/readings.csv")
+    ap.add_argument("--set", action="append", default=[])
+    ap.add_argument(
+        "--choices", action="append", default=[], help="a CSV of readings to rerun instead of drawing"
+    )
+    ap.add_argument("--top", type=int, default=0, help="with --choices: only each file's N best readings")
+    ap.add_argument("--range", action="append", default=[], help="narrow a drawn range: key=lo,hi")
+    a = ap.parse_args()
+    for item in a.range:
+        k, v = item.split("=")
+        if k not in RANGES:
+            ap.error(f"--range: unknown key {k!r} (known: {', '.join(RANGES)})")
+        RANGES[k] = tuple(float(x) for x in v.split(","))
+    cfg = config.load(a.config, a.set)
+    pose = {"shoulder_axis_pose": cfg.geometry.shoulder_axis_pose}
+    cand = [r | pose for r in draw(a.readings, a.seed)]
+    if a.choices:
+        for path in a.choices:
+            with open(path) as f:
+                ok_rows = sorted(
+                    (r for r in csv.DictReader(f) if r["status"] == "ok"), key=lambda r: float(r["score"])
+                )
+            cand += [
+                {k: float(r[k]) for k in RANGES} | {"shoulder_axis_pose": r.get("shoulder_axis_pose", "top")}
+                for r in ok_rows[: a.top or None]
+            ]
+    base = None
+    ok, bad = [], []
+    for row in cand:
+        ch = choices(row, cfg.geometry)
+        if not np.isfinite(ch["top_arm_azimuth_deg"]):
+            bad.append((row, "no top arm at that elevation makes that angle with Sz"))
+            continue
+        try:
+            c, b = readings.build_reading(cfg, ch)
+        except (config.ConfigError, geometry.GeometryError) as e:
+            bad.append((row, str(e)))
+            continue
+        base = base or b
+        if not readings.same_structure(base, b):
+            bad.append((row, "different model structure"))
+            continue
+        ok.append((row, c, b))
+    print(f"{len(ok)} readings built, {len(bad)} unusable", file=sys.stderr)
+    prob = run.make_problem(ok[0][1])
+    geo = readings.stack([readings.simulate.GeometryParams.from_built(b) for _, _, b in ok])
+    t0 = time.time()
+    best_x, _ = readings.optimise_readings(
+        prob, geo, a.pop, a.gens, a.seed, log=lambda s: print(s, file=sys.stderr, flush=True)
+    )
+    print(f"optimised in {time.time() - t0:.0f} s", file=sys.stderr)
+    res = readings.results(prob, geo, best_x, [c for _, c, _ in ok], [b for _, _, b in ok])
+    names = [t.name for t in readings.TARGETS]
+    cols = (
+        ["shoulder_axis_pose"]
+        + list(RANGES)
+        + ["top_arm_azimuth_deg"]
+        + names
+        + ["score", "status"]
+        + list(prob.names)
+    )
+    rows = []
+    for (row, c, _), r in zip(ok, res):
+        m = readings.measures(r)
+        top = {"top_arm_azimuth_deg": c.geometry.top_arm_azimuth_deg}
+        rows.append(row | top | m | {"score": readings.score(m), "status": "ok"} | r["variables"])
+    for row, why in bad:
+        rows.append(row | {"status": why})
+    rows.sort(key=lambda r: r.get("score", np.inf))
+    os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
+    with open(a.out, "w", newline="") as f:
+        w = csv.DictWriter(f, cols, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()})
+    print(f"wrote {a.out}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,57 @@
+"""The front door: the README is short, every relative link in README.md and docs/ resolves, and no
+file tells how the work was organised (rounds of work, sessions, issue numbers): the research record
+says when by date and commit."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "scripts"))
+import check_docs  # noqa: E402
+
+NARRATION = re.compile(r"\b(sessions?|issues? \d+|rounds? of work)\b", re.IGNORECASE)
+SEARCHED = ("README.md", "docs", "swing_mjx", "experiments", "scripts", "configs")
+
+
+def _tracked(paths: tuple[str, ...]) -> list[Path]:
+    out = subprocess.run(["git", "ls-files", *paths], cwd=ROOT, capture_output=True, text=True)
+    if out.returncode != 0:  # not a git checkout (an unpacked archive): every file on disk
+        return [
+            p
+            for name in paths
+            for p in ((ROOT / name).rglob("*") if (ROOT / name).is_dir() else [ROOT / name])
+        ]
+    return [ROOT / line for line in out.stdout.splitlines()]
+
+
+def test_the_readme_is_at_most_200_lines():
+    assert len((ROOT / "README.md").read_text().splitlines()) <= 200
+
+
+def test_every_relative_link_resolves():
+    broken = [line for path in check_docs.markdown_files(ROOT) for line in check_docs.broken_links(path)]
+    assert not broken
+
+
+def test_a_broken_link_is_found(tmp_path):
+    page = tmp_path / "page.md"
+    page.write_text(
+        "see [the guide](guide.md) and ![a figure](fig.png)\n`[not](a-link.md)` [web](https://x.org)\n"
+    )
+    (tmp_path / "guide.md").write_text("")
+    found = check_docs.broken_links(page, root=tmp_path)
+    assert found == ["page.md:1: fig.png"]
+
+
+def test_no_file_narrates_the_work():
+    hits = []
+    for path in _tracked(SEARCHED):
+        if path.is_file() and path.suffix in (".md", ".py", ".toml", ".sh", ".txt", ""):
+            for number, line in enumerate(path.read_text(errors="replace").splitlines(), 1):
+                if NARRATION.search(line):
+                    hits.append(f"{path.relative_to(ROOT)}:{number}: {line.strip()[:80]}")
+    assert not hits, hits

@@ -1,0 +1,61 @@
+"""The tools in scripts/ and the research records in experiments/: every one answers `--help`, and
+experiments/README.md, the one index, lists every file of both folders."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import re
+import runpy
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+FOLDERS = ("scripts", "experiments")
+PROGRAMS = sorted(p for f in FOLDERS for p in (ROOT / f).rglob("*") if p.suffix in (".py", ".sh"))
+
+
+def _data_files() -> list[Path]:
+    """Every file of the two folders but the index itself and Python's caches."""
+    keep = []
+    for folder in FOLDERS:
+        for path in (ROOT / folder).rglob("*"):
+            if path.is_file() and "__pycache__" not in path.parts and path != ROOT / "experiments/README.md":
+                keep.append(path)
+    return sorted(keep)
+
+
+def test_there_are_programs_to_test():
+    assert len(PROGRAMS) > 20
+
+
+@pytest.mark.parametrize("program", PROGRAMS, ids=lambda p: str(p.relative_to(ROOT)))
+def test_every_program_answers_help(program, monkeypatch):
+    if program.suffix == ".sh":
+        out = subprocess.run(["bash", str(program), "--help"], capture_output=True, text=True, timeout=30)
+        assert out.returncode == 0 and out.stdout.strip(), out.stderr
+        return
+    monkeypatch.setattr(sys, "argv", [str(program), "--help"])
+    monkeypatch.syspath_prepend(str(program.parent))
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed), pytest.raises(SystemExit) as stop:
+        runpy.run_path(str(program), run_name="__main__")
+    assert stop.value.code == 0
+    assert re.search(r"usage:", printed.getvalue())
+
+
+def test_the_index_lists_every_file():
+    index = (ROOT / "experiments/README.md").read_text()
+    missing = [str(p.relative_to(ROOT)) for p in _data_files() if str(p.relative_to(ROOT)) not in index]
+    assert not missing, f"experiments/README.md does not list: {missing}"
+
+
+def test_every_research_record_has_its_readme():
+    records = [d for d in (ROOT / "experiments").iterdir() if d.is_dir() and d.name != "__pycache__"]
+    assert records
+    for record in records:
+        assert re.match(r"\d{4}-\d\d-\d\d_[a-z0-9_]+$", record.name), record.name
+        assert (record / "README.md").is_file(), record
