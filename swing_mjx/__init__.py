@@ -1,19 +1,5 @@
 """swing_mjx: the 3D golf downswing of MacKenzie & Sprigings (2009) as a batched MJX optimiser.
 
-Importing the package imports MuJoCo MJX once with its optional-backend notices ("Failed to import
-warp", printed on stdout when NVIDIA Warp is not installed: not an error of ours) dropped, so that
-stdout carries only what a command prints and a one-line error is one line. Anything else the
-import prints goes to stderr.
+Importing the package loads nothing heavy: JAX and MuJoCo load with the first module that needs
+them, MJX through `swing_mjx.mjx_import` (which keeps MJX's optional-backend notices off stdout).
 """
-
-import contextlib as _contextlib
-import io as _io
-import sys as _sys
-
-_NOTICES = ("Failed to import warp", "Failed to import mujoco_warp")
-
-with _contextlib.redirect_stdout(_io.StringIO()) as _out:
-    import mujoco.mjx  # noqa: F401
-for _line in _out.getvalue().splitlines():
-    if not _line.startswith(_NOTICES):
-        print(_line, file=_sys.stderr)

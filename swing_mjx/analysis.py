@@ -12,7 +12,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import checks, config, contributions, controls, model, native, run, simulate
+from . import checks, config, contributions, controls, model, native, report, run, simulate
 
 
 def config_member(prob: run.Problem) -> np.ndarray:
@@ -69,4 +69,5 @@ def analyse(
     }
     rep.update(contributions.report(rb, rows, qpos, qvel, rep["impact_time_s"]))
     rep.update(checks.report(rb, rows, qpos, qvel, rep, np.asarray(genes.onset)))
+    rep["headline"] = report.headline(rep)  # the text report's first line, hints included, in the JSON too
     return rep, traj

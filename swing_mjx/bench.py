@@ -38,16 +38,29 @@ def _pop(key: jax.Array, prob: run.Problem, n: int) -> jax.Array:
     return lo + jax.random.uniform(key, (n, lo.shape[0])) * (hi - lo)
 
 
-def _time(f: Callable[[], object], repeats: int) -> float:
-    best = np.inf
+REPEATS = 5  # every timed figure is the median of this many runs, with their spread
+
+
+def _times(f: Callable[[], object], repeats: int) -> dict:
+    """`f` timed `repeats` times: the median (`seconds`), the spread (largest minus smallest) and
+    every time, so one noisy sample does not decide a figure."""
+    times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
         f()
-        best = min(best, time.perf_counter() - t0)
-    return best
+        times.append(time.perf_counter() - t0)
+    return {"seconds": float(np.median(times)), "spread_s": float(np.ptp(times)), "seconds_each": times}
 
 
-def mjx_eval(prob: run.Problem, pop: int, repeats: int = 2) -> dict:
+def ratio(mjx: dict, c_engine: dict) -> float | None:
+    """MJX's steps per second over the C engine's on the same swings, from the medians; None where
+    the two medians differ by less than the larger spread (the difference is within the noise)."""
+    difference = abs(mjx["seconds"] / mjx["population"] - c_engine["seconds"] / c_engine["population"])
+    noise = max(mjx["spread_s"] / mjx["population"], c_engine["spread_s"] / c_engine["population"])
+    return None if difference < noise else mjx["steps_per_s"] / c_engine["steps_per_s"]
+
+
+def mjx_eval(prob: run.Problem, pop: int, repeats: int = REPEATS) -> dict:
     shard = run.population_sharding(pop)
     x = _pop(jax.random.PRNGKey(pop), prob, pop)
     if shard is not None:
@@ -57,11 +70,11 @@ def mjx_eval(prob: run.Problem, pop: int, repeats: int = 2) -> dict:
     t0 = time.perf_counter()
     jax.block_until_ready(f(x, base))
     first = time.perf_counter() - t0
-    sec = _time(lambda: jax.block_until_ready(f(x, base)), repeats)
-    steps = prob.setup.n_steps
+    timed = _times(lambda: jax.block_until_ready(f(x, base)), repeats)
+    sec, steps = timed["seconds"], prob.setup.n_steps
     return {
         "population": pop,
-        "seconds": sec,
+        **timed,
         "first_call_s": first,
         "swings_per_s": pop / sec,
         "steps_per_s": pop * steps / sec,
@@ -70,7 +83,7 @@ def mjx_eval(prob: run.Problem, pop: int, repeats: int = 2) -> dict:
     }
 
 
-def native_eval(prob: run.Problem, pop: int, repeats: int = 1) -> dict:
+def native_eval(prob: run.Problem, pop: int, repeats: int = REPEATS) -> dict:
     """The same population on the C engine (`mujoco.rollout`, all cores)."""
     x = np.asarray(_pop(jax.random.PRNGKey(pop), prob, pop))
     c = controls.unravel(prob.objective.controls, x)
@@ -79,13 +92,14 @@ def native_eval(prob: run.Problem, pop: int, repeats: int = 1) -> dict:
     threads, stop = os.cpu_count() or 1, cfg.sim.stop_at_impact
     native.population_rollout(built, cfg, few, 5, threads)  # warm the pool
     ran = []
-    sec = _time(
+    timed = _times(
         lambda: ran.append(native.population_rollout(built, cfg, c, n_steps, threads, stop)[1]), repeats
     )
+    sec = timed["seconds"]
     return {
         "steps_run": ran[-1],
         "population": pop,
-        "seconds": sec,
+        **timed,
         "swings_per_s": pop / sec,
         "steps_per_s": pop * n_steps / sec,
         "threads": threads,
@@ -105,8 +119,7 @@ def ga_overhead(prob: run.Problem, pop: int) -> dict:
         return optimiser.tell(st, x, jnp.sum(x, axis=1))
 
     jax.block_until_ready(ga_step(key, st))
-    sec = _time(lambda: jax.block_until_ready(ga_step(key, st)), 20)
-    return {"population": pop, "seconds": sec}
+    return {"population": pop, **_times(lambda: jax.block_until_ready(ga_step(key, st)), 20)}
 
 
 def native_single(prob: run.Problem, n_steps: int) -> dict:
@@ -187,9 +200,13 @@ def _header(prob: run.Problem) -> dict:
 
 def _line(side: str, r: dict) -> str:
     return (
-        f"{side:7s} P={r['population']:5d}: {r['seconds']:.3f} s  {r['swings_per_s']:9.1f} swings/s  "
-        f"{r['steps_per_s']:12.0f} steps/s"
+        f"{side:7s} P={r['population']:5d}: {r['seconds']:.3f} s (spread {r['spread_s']:.3f})  "
+        f"{r['swings_per_s']:9.1f} swings/s  {r['steps_per_s']:12.0f} steps/s"
     )
+
+
+def _ratio_text(value: float | None) -> str:
+    return "within noise" if value is None else f"{value:.2f}"
 
 
 def _horizons(cfg: config.Config, horizons: list[float], log: Callable[[str], None]) -> list[dict]:
@@ -231,10 +248,11 @@ def run_bench(
     res["ga_overhead"]["fraction_of_evaluation"] = res["ga_overhead"]["seconds"] / res["mjx"][-1]["seconds"]
     big_n = res["native"][-1]  # the largest population both engines ran
     big_m = next(m for m in res["mjx"] if m["population"] == big_n["population"])
-    res["ratio_mjx_over_native"] = big_m["steps_per_s"] / big_n["steps_per_s"]
+    res["ratio_mjx_over_native"] = ratio(big_m, big_n)  # None: within the noise
     res["ratio_by_population"] = {
-        str(a["population"]): a["steps_per_s"] / b["steps_per_s"] for a, b in zip(res["mjx"], res["native"])
+        str(a["population"]): ratio(a, b) for a, b in zip(res["mjx"], res["native"])
     }
+    res["repeats"] = REPEATS
     res["horizon_scaling"] = _horizons(cfg, [0.1, 0.4] if quick else [0.1, 0.2, 0.4], log)
     log("compile: cold and warm (persistent cache), fresh processes ...")
     res["compile"] = compile_times(path, overrides or [], 64)
@@ -249,18 +267,21 @@ def format_table(res: dict) -> str:
         f"model nq={res['model']['nq']}, dt={res['model']['dt']} s, horizon {res['model']['horizon_s']} s "
         f"({res['model']['n_steps']} steps), {res['model']['integrator']}",
         "",
-        f"{'P':>6} {'MJX swings/s':>14} {'MJX steps/s':>14} {'native swings/s':>16} {'native steps/s':>15} {'ratio':>7}",
+        f"{'P':>6} {'MJX swings/s':>14} {'MJX steps/s':>14} {'native swings/s':>16} {'native steps/s':>15} {'ratio':>12}",
     ]
     for a, b in zip(res["mjx"], res["native"]):
         lines.append(
             f"{a['population']:>6} {a['swings_per_s']:>14.1f} {a['steps_per_s']:>14.0f} {b['swings_per_s']:>16.1f} "
-            f"{b['steps_per_s']:>15.0f} {a['steps_per_s'] / b['steps_per_s']:>7.2f}"
+            f"{b['steps_per_s']:>15.0f} {_ratio_text(ratio(a, b)):>12}"
         )
     for a in res["mjx"][len(res["native"]) :]:  # beyond --native-max
         lines.append(
-            f"{a['population']:>6} {a['swings_per_s']:>14.1f} {a['steps_per_s']:>14.0f} {'-':>16} {'-':>15} {'-':>7}"
+            f"{a['population']:>6} {a['swings_per_s']:>14.1f} {a['steps_per_s']:>14.0f} {'-':>16} {'-':>15} {'-':>12}"
         )
-    lines.append(f"ratio MJX/native at the largest population both ran: {res['ratio_mjx_over_native']:.2f}")
+    lines.append(
+        f"ratio MJX/native at the largest population both ran (medians of {res.get('repeats', 1)} runs): "
+        f"{_ratio_text(res['ratio_mjx_over_native'])}"
+    )
     lines.append(
         f"single-thread C mj_step (no muscle law): {res['native_single_thread_c_step']['steps_per_s']:.0f} steps/s"
     )

@@ -14,6 +14,12 @@ import os
 import sys
 from pathlib import Path
 
+DESCRIPTION = (
+    "The golf downswing of MacKenzie & Sprigings (2009) as a batched MuJoCo MJX optimiser: simulate "
+    "a swing, optimise its torque timing, fit a golfer, sweep any config key, and read finished runs. "
+    "Each command's --help gives its options; docs/guide.md has them by example."
+)
+
 
 def host_devices() -> None:
     """One XLA host device per core, so a population can be sharded over all of them (before jax)."""
@@ -60,15 +66,19 @@ def _version() -> str:
         return "unknown"
 
 
-def _common(p: argparse.ArgumentParser, out: bool = True) -> None:
-    p.add_argument("config", help="TOML config file")
+def _set_flag(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--set",
         action="append",
         default=[],
         metavar="KEY=VALUE",
-        help="override a config value, e.g. --set sim.dt=0.0002 (repeatable)",
+        help="override a config value (TOML), e.g. --set sim.dt=0.0002 (repeatable)",
     )
+
+
+def _common(p: argparse.ArgumentParser, out: bool = True) -> None:
+    p.add_argument("config", help="TOML config file")
+    _set_flag(p)
     if out:
         p.add_argument("--out", type=Path, help="directory for results (must be new or empty)")
         p.add_argument(
@@ -77,7 +87,7 @@ def _common(p: argparse.ArgumentParser, out: bool = True) -> None:
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="swing-mjx", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="swing-mjx", description=DESCRIPTION)
     ap.add_argument("--version", action="version", version=f"swing-mjx {_version()}")
     sub = ap.add_subparsers(dest="cmd", required=True)
 
@@ -85,9 +95,10 @@ def _parser() -> argparse.ArgumentParser:
     _common(p)
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     for name in ("optimise", "validate"):
-        p = sub.add_parser(
-            name, help=f"{'maximise clubhead speed' if name == 'optimise' else 'fit a golfer'} with the GA"
+        what = (
+            "maximise clubhead speed (or carry)" if name == "optimise" else "fit a golfer's measured angles"
         )
+        p = sub.add_parser(name, help=f"{what} with the config's search (optimiser.strategy)")
         _common(p)
         p.add_argument(
             "--resume",
@@ -124,8 +135,12 @@ def _other_commands(sub) -> None:
     """The benchmark, the exports and the commands on finished runs and on the config."""
     p = sub.add_parser("bench", help="MJX batched evaluation against MuJoCo's C engine")
     p.add_argument("config", nargs="?", default=None, help="TOML config (default: built-in defaults)")
-    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
-    p.add_argument("--quick", action="store_true", help="a subset, under 3 minutes")
+    _set_flag(p)
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="populations 64, 256 and 1024 only, and two horizons of the stop-at-impact scaling",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     p.add_argument("--pops", type=_pop_list, help="populations to time, e.g. 1024,4096,65536")
     p.add_argument("--native-max", type=int, metavar="P", help="time the C engine only up to P members")
@@ -139,24 +154,24 @@ def _other_commands(sub) -> None:
     p.add_argument("--out", type=Path, required=True, help="the .xml file to write (must not exist)")
     p.add_argument("--force", action="store_true", help="replace an existing file")
     p = sub.add_parser("plot", help="redraw the figures of a finished run directory")
-    p.add_argument("run_dir", type=Path)
+    p.add_argument("run_dir", type=Path, help="a finished run directory (with best.json or summary.json)")
     p = sub.add_parser("page", help="(re)write a finished run's index.html: report, checks, figures, config")
-    p.add_argument("run_dir", type=Path)
+    p.add_argument("run_dir", type=Path, help="a finished run directory")
     p = sub.add_parser("animate", help="a GIF of a finished run's swing, down the line and face on")
-    p.add_argument("run_dir", type=Path)
+    p.add_argument("run_dir", type=Path, help="a finished run directory")
     p.add_argument("--out", type=Path, help="the GIF to write (default RUN_DIR/swing.gif)")
     p.add_argument("--every", type=float, default=0.005, help="seconds between frames (default 0.005)")
     p.add_argument("--exaggerate", type=float, default=1.0, help="scale the shaft's deflection (0: rigid)")
     p.add_argument("--force", action="store_true", help="replace an existing GIF")
     p = sub.add_parser("compare", help="finished runs side by side: one figure and a table with the checks")
-    p.add_argument("runs", type=Path, nargs="+", metavar="RUN_DIR")
+    p.add_argument("runs", type=Path, nargs="+", metavar="RUN_DIR", help="finished run directories")
     p.add_argument("--out", type=Path, required=True, help="a new directory for compare.png/.csv/.md")
     p = sub.add_parser("report", help="print the report of a finished run directory")
-    p.add_argument("run_dir", type=Path)
+    p.add_argument("run_dir", type=Path, help="a finished run directory")
     p.add_argument("--json", action="store_true", help="print it as one JSON object")
     p = sub.add_parser("config", help="every config key with its value (default, or CONFIG's) and unit")
     p.add_argument("config", nargs="?", default=None, help="TOML config (default: built-in defaults)")
-    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    _set_flag(p)
     p.add_argument("--list", action="store_true", help="list the keys (the default action)")
 
 
@@ -249,14 +264,6 @@ def _checked(args: argparse.Namespace):
         cfg = config.merge(cfg, {"optimiser": {"objective": "validate"}})
     _check_search(cfg, args)
     out = getattr(args, "out", None)
-    if out is None and args.cmd not in ("export-model", "bench"):
-        used = [
-            f
-            for f, on in (("--resume", "resume"), ("--force", "force"), ("--continue", "cont"))
-            if getattr(args, on, False)
-        ]
-        if used:
-            raise rundir.RunDirError(f"{used[0]} needs --out (the run directory it acts on)")
     if out is None or args.cmd in ("export-model", "bench"):
         return cfg, None
     rundir.check_target(out)
@@ -270,7 +277,7 @@ def _checked(args: argparse.Namespace):
     if not distributed.writer():  # only process 0 writes the run directory
         return cfg, None
     need = "config.toml" if args.cmd == "sweep" else run.CHECKPOINT
-    lock = rundir.claim(out, resume, args.force, need if resume else None)
+    lock = rundir.claim(out, resume, args.force, need if resume else None, config.to_toml(cfg))
     return cfg, lock
 
 
@@ -333,8 +340,40 @@ def _bench(args, cfg) -> int:
     return 0
 
 
+def _input_error(args: argparse.Namespace) -> str | None:
+    """An error in the arguments or in the config file alone, found before JAX and MuJoCo load: a
+    run-directory flag without `--out`, the config's keys and values (and the geometry they give),
+    and a finished-run command pointed at a run that has not finished. None when there is none."""
+    from . import config, geometry, rundir
+
+    if args.cmd in ("simulate", "optimise", "validate", "sweep") and getattr(args, "out", None) is None:
+        flags = (("--resume", "resume"), ("--force", "force"), ("--continue", "cont"))
+        used = [flag for flag, on in flags if getattr(args, on, False)]
+        if used:
+            return f"{used[0]} needs --out (the run directory it acts on)"
+    if args.cmd in ("plot", "report", "page", "animate"):
+        return rundir.unfinished(args.run_dir)
+    if not hasattr(args, "set"):
+        return None
+    try:
+        cfg = config.load(args.config, args.set)
+        geometry.derive(cfg.geometry, cfg.segments, cfg.initial.q_deg)
+    except (config.ConfigError, geometry.GeometryError) as e:
+        return str(e)
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    problem = _input_error(args)
+    if problem is not None:
+        print(f"swing-mjx: error: {problem}", file=sys.stderr)
+        return 2
+    if args.cmd == "config":  # every key, its value, unit and source; no engine needed
+        from . import config
+
+        print(config.to_toml(config.load(args.config, args.set)))
+        return 0
     host_devices()
     _compilation_cache()
     from . import commands, config, distributed, geometry, kinematics, run, rundir
@@ -351,9 +390,6 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.cmd in ("plot", "report", "page", "compare", "animate"):
             return _on_finished_runs(args)
-        if args.cmd == "config":
-            print(config.to_toml(config.load(args.config, args.set)))  # every key, value and unit
-            return 0
         _join_cluster(args)
     except errors as e:
         print(f"swing-mjx: error: {e}", file=sys.stderr)

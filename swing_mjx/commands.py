@@ -32,18 +32,30 @@ def _log(s: str) -> None:
 
 
 def simulate_one(cfg: config.Config, out: Path | None, as_json: bool, argv: list[str] | None = None) -> int:
+    """One swing with the config's timing; with `out`, its files, `summary.json` last. SIGTERM or
+    SIGINT while a run directory is being made stops at once with one line and exit 75."""
+    try:
+        with run.Signals(out is not None, writing=0):
+            _simulate_into(cfg, out, as_json, argv)
+    except run.Interrupted as e:
+        again = " ".join(a for a in (argv or ["swing-mjx", "simulate"]) if a != "--force") + " --force"
+        _log(f"swing-mjx: stopped by {e.signame}; {out}/ is not finished: run it again with `{again}`")
+        return run.EXIT_INTERRUPTED
+    return 0
+
+
+def _simulate_into(cfg: config.Config, out: Path | None, as_json: bool, argv: list[str] | None) -> None:
     prob = run.make_problem(cfg)
     rep, traj = analysis.analyse(prob, analysis.config_member(prob), log=_log)
     print(report.to_json(rep) if as_json else report.format_report(rep))
     if out is not None:
         (out / "config.toml").write_text(config.to_toml(cfg))
         rundir.record(out, cfg, argv)
-        run.save_json(out / "summary.json", rep)
         _log("writing the trajectory, its exports and figures ...")
         swingfiles.write_swing(out, prob, traj, rep)
         pages.run_page(out, rep, "simulate")
+        run.save_json(out / "summary.json", rep)  # last: a directory without it is not a finished run
         _log(f"wrote {out}/: summary.json, {swingfiles.SWING_FILES}, index.html")
-    return 0
 
 
 def _polish(prob: run.Problem, best: np.ndarray) -> dict | None:
@@ -73,10 +85,14 @@ def _save_optimum(out: Path, prob: run.Problem, res: dict, result: dict, traj, b
     )
 
 
-def _continue_line(e: run.Interrupted, out: Path | None, argv: list[str] | None) -> str:
+def _again(argv: list[str] | None) -> str:
+    """The command line that continues this run: `--resume` in place of `--force`/`--continue`."""
     again = " ".join(a for a in (argv or ["swing-mjx", "optimise"]) if a not in ("--force", "--continue"))
-    again += "" if "--resume" in again.split() else " --resume"
-    return f"swing-mjx: stopped by {e.signame} {e.when}, checkpoint in {out}/: continue with `{again}`"
+    return again + ("" if "--resume" in again.split() else " --resume")
+
+
+def _continue_line(e: run.Interrupted, out: Path | None, argv: list[str] | None) -> str:
+    return f"swing-mjx: stopped by {e.signame} {e.when}, checkpoint in {out}/: continue with `{_again(argv)}`"
 
 
 def _result(
@@ -141,7 +157,18 @@ def optimise(
         if writer:
             _log(_continue_line(e, out, argv))
         return run.EXIT_INTERRUPTED
+    except run.WriteError as e:
+        _log(
+            f"swing-mjx: error: {e}; the run stopped, what it wrote before is intact: {_resume_hint(out, argv)}"
+        )
+        return run.EXIT_WRITE_FAILED
     return 0
+
+
+def _resume_hint(out: Path | None, argv: list[str] | None) -> str:
+    if out is None or not (out / run.CHECKPOINT).is_file():
+        return "make room and run the command again"
+    return f"make room and continue with `{_again(argv)}`"
 
 
 def sweep(
@@ -156,7 +183,13 @@ def sweep(
 
     if out is not None and distributed.writer():
         rundir.record(out, cfg, argv)
-    return study.run_sweep(cfg, out, quick, log=_log, grid=grid, resume=resume)
+    try:
+        return study.run_sweep(cfg, out, quick, log=_log, grid=grid, resume=resume)
+    except run.WriteError as e:
+        _log(
+            f"swing-mjx: error: {e}; the sweep stopped, what it wrote before is intact: make room and continue with --resume"
+        )
+        return run.EXIT_WRITE_FAILED
 
 
 def export_model(cfg: config.Config, path: Path, force: bool) -> int:

@@ -21,7 +21,16 @@ import tomllib
 from .names import JOINTS
 
 
-class ConfigError(ValueError):
+class OneLineError(ValueError):
+    """An input error whose message is one line: a line break or other control character in the
+    input it quotes is shown escaped (`\\n`), so the error stays the one line a user reads."""
+
+    def __init__(self, message: object):
+        text = str(message)
+        super().__init__("".join(c if c.isprintable() else repr(c)[1:-1] for c in text))
+
+
+class ConfigError(OneLineError):
     """A bad config key or value; the message is one line naming the key and the value."""
 
 
@@ -45,12 +54,13 @@ def _in(lo: float, hi: float):
     return lambda v: lo <= v <= hi
 
 
-def _f(default: Any, unit: str, check=None, of: type | None = None) -> Any:
+def _f(default: Any, unit: str, check=None, of: type | None = None, source: str | None = None) -> Any:
     """A config field: its default (lists become tuples), unit and range check; `of=str` for a
-    list of strings whose default is empty."""
+    list of strings whose default is empty; `source`: where a physical constant's value comes from
+    (`config --list` shows it beside the unit)."""
     if isinstance(default, list):
         default = tuple(default)
-    return field(default=default, metadata={"unit": unit, "check": check, "of": of})
+    return field(default=default, metadata={"unit": unit, "check": check, "of": of, "source": source})
 
 
 def _held(v) -> bool:
@@ -58,9 +68,14 @@ def _held(v) -> bool:
     return len(v) in (0, 4) and all(x >= 0 or x == -1 for x in v)
 
 
-def _u(unit: str, check=None) -> Any:
+def _u(unit: str, check=None, source: str | None = None) -> Any:
     """A config field whose default its section's owner sets (segments, generators)."""
-    return field(metadata={"unit": unit, "check": check})
+    return field(metadata={"unit": unit, "check": check, "source": source})
+
+
+PAPER_TABLE_1 = "MacKenzie & Sprigings 2009, Table 1"
+PAPER_TABLE_2 = "MacKenzie & Sprigings 2009, Table 2"
+SMITS_SMITH = "Smits & Smith 1994 (Science and Golf II)"
 
 
 def _sub(factory) -> Any:
@@ -71,10 +86,10 @@ def _sub(factory) -> Any:
 class Segment:
     """Table 2: mass, length, centre of mass and principal inertias of one segment."""
 
-    mass: float = _u("kg", _pos)
-    length: float = _u("m", _pos)
-    cm: tuple[float, float, float] = _u("m")
-    inertia: tuple[float, float, float] = _u("kg m^2", _all_pos)
+    mass: float = _u("kg", _pos, PAPER_TABLE_2)
+    length: float = _u("m", _pos, PAPER_TABLE_2)
+    cm: tuple[float, float, float] = _u("m", source=PAPER_TABLE_2)
+    inertia: tuple[float, float, float] = _u("kg m^2", _all_pos, PAPER_TABLE_2)
 
 
 @dataclass(frozen=True)
@@ -103,11 +118,11 @@ class Segments:
 class Muscle:
     """Table 1: one torque generator."""
 
-    tm: float = _u("N m", _nonneg)
-    tau_act: float = _u("s", _pos)
-    tau_deact: float = _u("s", _pos)
-    omega_max: float = _u("rad/s", _pos)
-    gamma: float = _u("-", _pos)
+    tm: float = _u("N m", _nonneg, PAPER_TABLE_1)
+    tau_act: float = _u("s", _pos, PAPER_TABLE_1)
+    tau_deact: float = _u("s", _pos, PAPER_TABLE_1)
+    omega_max: float = _u("rad/s", _pos, PAPER_TABLE_1)
+    gamma: float = _u("-", _pos, PAPER_TABLE_1)
 
 
 @dataclass(frozen=True)
@@ -255,30 +270,32 @@ class Ball:
     """The ball's launch from the clubhead at impact and its flight (ball/impact.py, ball/flight.py)."""
 
     # the Rules of Golf's ball: at most 45.93 g, at least 42.67 mm across
-    mass: float = _f(0.04593, "kg", _pos)
-    radius: float = _f(0.021335, "m", _pos)
-    inertia_factor: float = _f(0.4, "I / (m r^2)", _pos)  # 0.4: a uniform sphere
-    head_mass: float = _f(0.200, "kg", _pos)  # a driver head (195-205 g)
+    mass: float = _f(0.04593, "kg", _pos, source="the Rules of Golf: at most 45.93 g")
+    radius: float = _f(0.021335, "m", _pos, source="the Rules of Golf: at least 42.67 mm across")
+    inertia_factor: float = _f(0.4, "I / (m r^2)", _pos, source="a uniform sphere")
+    head_mass: float = _f(0.200, "kg", _pos, source="a driver head, 195-205 g")
     # the USGA's limit on a driver's COR, at its test speed (48.8 m/s, 109 mph); the ball's loss
     # with impact speed after Penner (2001, Am J Phys 69:563)
-    cor: float = _f(0.83, "-", _in(0, 1))
-    cor_speed: float = _f(48.8, "m/s", _pos)
-    cor_slope: float = _f(0.0029, "per m/s", _nonneg)
-    air_density: float = _f(1.204, "kg/m^3", _pos)  # 20 C at sea level
-    kinematic_viscosity: float = _f(1.516e-5, "m^2/s", _pos)  # 20 C: for the Reynolds number
+    cor: float = _f(0.83, "-", _in(0, 1), source="USGA's limit on a driver's COR")
+    cor_speed: float = _f(48.8, "m/s", _pos, source="USGA's COR test speed, 109 mph")
+    cor_slope: float = _f(0.0029, "per m/s", _nonneg, source="Penner 2001, Am J Phys 69:563")
+    air_density: float = _f(1.204, "kg/m^3", _pos, source="dry air at 20 C and sea level")
+    kinematic_viscosity: float = _f(1.516e-5, "m^2/s", _pos, source="air at 20 C")
     # Smits & Smith (1994): C_D = cd0 + cd_spin S, C_L = cl_spin S^cl_exp, S = r omega / v (the
     # supercritical range a drive stays in: every flight reports its lowest Reynolds number);
     # spin decay d(omega)/dt = -spin_decay v omega (their 0.0004 per mph per s, in SI)
-    cd0: float = _f(0.24, "-", _nonneg)
-    cd_spin: float = _f(0.18, "-", _nonneg)
-    cl_spin: float = _f(0.54, "-", _nonneg)
-    cl_exp: float = _f(0.4, "-", _pos)
-    spin_decay: float = _f(0.000895, "per m", _nonneg)
+    cd0: float = _f(0.24, "-", _nonneg, source=SMITS_SMITH)
+    cd_spin: float = _f(0.18, "-", _nonneg, source=SMITS_SMITH)
+    cl_spin: float = _f(0.54, "-", _nonneg, source=SMITS_SMITH)
+    cl_exp: float = _f(0.4, "-", _pos, source=SMITS_SMITH)
+    spin_decay: float = _f(0.000895, "per m", _nonneg, source=SMITS_SMITH + ": 0.0004 per mph per s")
     flight_dt: float = _f(0.01, "s", _pos)
     flight_horizon: float = _f(14.0, "s", _pos)
     # the carry objective: carry minus this x the speed objective's penalties (m/s); 5.7 is this
     # flight's own slope of carry on clubhead speed at 44-52 m/s (experiments/2026-12-17_carry_checks/carry_checks.py)
-    carry_per_mps: float = _f(5.7, "m of carry per m/s of penalty", _nonneg)
+    carry_per_mps: float = _f(
+        5.7, "m of carry per m/s of penalty", _nonneg, source="this flight's slope, docs/carry.md"
+    )
 
 
 @dataclass(frozen=True)
@@ -595,6 +612,8 @@ def to_toml(cfg: Config) -> str:
     for name, sec in sections(cfg).items():
         lines.append(f"[{name}]")
         for k, f in keys(sec).items():
-            lines.append(f"{k} = {fmt(getattr(sec, k))}  # {f.metadata['unit']}")
+            source = f.metadata.get("source")
+            note = f"{f.metadata['unit']}; source: {source}" if source else f.metadata["unit"]
+            lines.append(f"{k} = {fmt(getattr(sec, k))}  # {note}")
         lines.append("")
     return "\n".join(lines)

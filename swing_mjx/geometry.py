@@ -52,7 +52,7 @@ import numpy as np
 from . import config
 
 
-class GeometryError(ValueError):
+class GeometryError(config.OneLineError):
     """A geometry reading that cannot be built (one line naming the choice)."""
 
 

@@ -26,7 +26,7 @@ HEADER = ("time (s)", "torso (deg)", "arm (deg)", "club (deg)")
 RADIAN_SPAN = 2 * math.pi
 
 
-class KinematicsError(ValueError):
+class KinematicsError(config.OneLineError):
     """A malformed golfer file; the message is one line saying what and where."""
 
 

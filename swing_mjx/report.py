@@ -99,6 +99,11 @@ def to_json(obj: Any, indent: int | None = None) -> str:
     return json.dumps(clean(obj), indent=indent, allow_nan=False)
 
 
+def _with(r: dict) -> str:
+    sw = r.get("simulated_with")
+    return f", {_step(sw)}" if sw else ""
+
+
 def _step(block: dict) -> str:
     return f"{block['integrator']}, dt {1000 * block['dt_s']:g} ms"
 
@@ -216,7 +221,7 @@ def format_report(r: dict) -> str:
         lines += found if r["impact"] else found[:1]  # without an impact, only the count
     if "fitness" in r:
         unit = objectives.get(r.get("objective", "speed")).unit
-        fit = f"fitness {r['fitness']:.2f} {unit}"
+        fit = f"fitness {r['fitness']:.2f} {unit} (the report's swing{_with(r)})"
         if r.get("penalties"):
             fit += "; penalties " + ", ".join(f"{k} {x:.2f}" for k, x in r["penalties"].items())
         lines.append(fit)

@@ -211,10 +211,24 @@ def make_steps(prob: Problem, evaluate: Callable | None = None) -> tuple[Callabl
 HIST_COLS = ("generation", "best", "mean", "worst", "best_penalty", "best_gx", "elapsed_s")
 
 
+class WriteError(Exception):
+    """A run's file that could not be written (a full disk, a lost mount): one line; the file as it
+    was before the write is intact."""
+
+
+EXIT_WRITE_FAILED = 74  # sysexits' EX_IOERR: the run stopped because a file could not be written
+
+
 def write_atomic(path: Path, write: Callable[[Path], None]) -> None:
+    """`write(tmp)` then `tmp` renamed onto `path`, so `path` is the old file or the new one, never
+    half of one. A failed write leaves `path` as it was and raises WriteError."""
     tmp = path.with_name(path.name + ".tmp")
-    write(tmp)
-    os.replace(tmp, path)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except OSError as e:
+        tmp.unlink(missing_ok=True)
+        raise WriteError(f"cannot write '{path}' ({e.strerror or e})") from None
 
 
 CHECKPOINT = "checkpoint.npz"
@@ -409,6 +423,7 @@ def _start(prob: Problem, ckpt: Path | None, log: Callable[[str], None], test: C
     opt = prob.cfg.optimiser
     gens = int(opt.generations)
     state, hist = load_checkpoint(ckpt, prob.cfg)
+    state = placed(prob, state)
     log(f"resuming from {ckpt} at generation {int(state.gen)}")
     g0 = int(state.gen)
     if g0 > gens:
@@ -417,6 +432,26 @@ def _start(prob: Problem, ckpt: Path | None, log: Callable[[str], None], test: C
         log(_stop_line(name, g0 - 1, gens, hist, opt) + ": nothing left to run")
         g0 = gens + 1
     return state, hist, g0
+
+
+def placed(prob: Problem, state):
+    """A restored state as the search's own steps return one: each field in the dtype the strategy's
+    `init` gives it, replicated over the devices the population is sharded on. So a resumed run
+    compiles its evaluation once, as a fresh run does, not again on the second generation."""
+    opt = prob.cfg.optimiser
+    strat = strategies.get(opt.strategy)
+    gp = strat.make_params(opt, prob.lo, prob.hi)
+    fresh = jax.eval_shape(lambda key: strat.init(key, gp, int(opt.population)), jax.random.PRNGKey(0))
+    sh = population_sharding(int(opt.population), opt.devices)
+    if sh is None:
+        return jax.tree.map(lambda value, like: jnp.asarray(value, like.dtype), state, fresh)
+    everywhere = jax.sharding.NamedSharding(sh.mesh, jax.sharding.PartitionSpec())
+
+    def put(value, like):  # every process holds the checkpoint: each device takes the whole value
+        value = np.asarray(value, like.dtype)
+        return jax.make_array_from_callback(value.shape, everywhere, lambda index: value[index])
+
+    return jax.tree.map(put, state, fresh)
 
 
 def _generation(lp: _Loop, g: int, state):

@@ -27,10 +27,11 @@ from pathlib import Path
 from . import config
 
 LOCK = ".lock"
+FINISHED = ("best.json", "summary.json", "sweep.csv")  # the file a run writes last, by kind
 PACKAGES = ("swing-mjx", "jax", "jaxlib", "mujoco", "mujoco-mjx", "numpy", "scipy", "optax", "matplotlib")
 
 
-class RunDirError(ValueError):
+class RunDirError(config.OneLineError):
     """A run directory that cannot be used as asked; the message is one line."""
 
 
@@ -79,18 +80,41 @@ def set_aside(out: Path) -> Path:
     return kept
 
 
-def claim(out: Path, resume: bool = False, force: bool = False, checkpoint: str | None = None):
+STARTED = {"config.toml", "provenance.json"}  # what a run writes before its first checkpoint
+
+
+def _stopped_before_a_checkpoint(out: Path, files: list[str], config_text: str | None) -> bool:
+    """`out` holds only the start of this same run: stopped (killed) before its first checkpoint."""
+    if config_text is None or not set(files) <= STARTED or "config.toml" not in files:
+        return False
+    return (out / "config.toml").read_text() == config_text
+
+
+def claim(
+    out: Path,
+    resume: bool = False,
+    force: bool = False,
+    checkpoint: str | None = None,
+    config_text: str | None = None,
+):
     """Create (or reopen) `out` for one run and lock it; returns the open lock file, to be kept
-    for the run's lifetime. `force`: a previous run there is moved aside (`set_aside`). Raises
-    RunDirError for a file in the way, an unwritable place, a non-empty directory without
-    --resume/--force, --resume without a checkpoint, another run."""
+    for the run's lifetime. `force`: a previous run there is moved aside (`set_aside`). `resume`
+    of a run of the same config (`config_text`, its config.toml) stopped before its first
+    checkpoint starts it again from the beginning. Raises RunDirError for a file in the way, an
+    unwritable place, a non-empty directory without --resume/--force, --resume without a
+    checkpoint, another run."""
     check_target(out)
     if resume and force:
         raise RunDirError("--resume and --force: choose one")
     if out.is_dir():
         files = _existing(out)
         if resume and checkpoint is not None and checkpoint not in files:
-            raise RunDirError(f"--resume: no {checkpoint} in '{out}' to resume from")
+            if not _stopped_before_a_checkpoint(out, files, config_text):
+                raise RunDirError(f"--resume: no {checkpoint} in '{out}' to resume from")
+            print(
+                f"swing-mjx: '{out}' stopped before its first checkpoint: starting it again at generation 0",
+                file=sys.stderr,
+            )
         if files and not (resume or force):
             shown = ", ".join(files[:4]) + (", ..." if len(files) > 4 else "")
             raise RunDirError(
@@ -168,3 +192,26 @@ def record(out: Path, cfg: config.Config, argv: list[str] | None = None) -> None
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps({"runs": runs}, indent=2))
     os.replace(tmp, path)
+
+
+def resume_command(out: Path) -> str:
+    """The command that continues the run in `out`: its last recorded command line with `--resume`
+    in place of `--force`/`--continue` (from `provenance.json`), else `optimise` of its saved config."""
+    try:
+        command = json.loads((out / "provenance.json").read_text())["runs"][-1]["command"]
+        words = [str(w) for w in command if w not in ("--force", "--continue", "--resume")]
+        words[0] = "swing-mjx"
+    except (OSError, ValueError, KeyError, IndexError, TypeError):
+        words = ["swing-mjx", "optimise", str(out / "config.toml"), "--out", str(out)]
+    return " ".join(words + ["--resume"])
+
+
+def unfinished(out: Path) -> str | None:
+    """Why `out` is not a finished run that `report`, `plot`, `page` or `animate` can read, in one
+    line with the command that continues it; None for a finished run (or no run directory at all,
+    which the reader itself names)."""
+    if not (out / "config.toml").is_file() or any((out / f).is_file() for f in FINISHED):
+        return None
+    if (out / "checkpoint.npz").is_file():
+        return f"'{out}': not a finished run (a checkpoint, no best.json): continue it with `{resume_command(out)}`"
+    return None

@@ -25,10 +25,10 @@ from dataclasses import dataclass
 import jax
 import jax.numpy as jnp
 import numpy as np
-from mujoco import mjx
 
 from . import config, model, muscles, outcomes
 from .controls import Timing
+from .mjx_import import mjx
 from .names import JOINTS, PAPER_OFFSET, SHAFT_JOINTS
 
 # columns of a trajectory sample: time, paper angles (deg), joint speeds, torques, outcome fields,

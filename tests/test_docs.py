@@ -55,3 +55,14 @@ def test_no_file_narrates_the_work():
                 if NARRATION.search(line):
                     hits.append(f"{path.relative_to(ROOT)}:{number}: {line.strip()[:80]}")
     assert not hits, hits
+
+
+def test_the_readmes_python_example_runs(monkeypatch):
+    """The README's Python block, run as written from the repository root."""
+    text = (ROOT / "README.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert blocks
+    monkeypatch.chdir(ROOT)
+    scope: dict = {}
+    exec(compile(blocks[0], "README.md", "exec"), scope)  # noqa: S102 (the README's own example)
+    assert scope["cfg"].shaft.flex == "X" and scope["built"].mj.nq > 0

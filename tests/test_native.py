@@ -44,8 +44,10 @@ def test_bench_quick_json():
         check=True,
     )
     res = json.loads(out.stdout)
-    assert 0.05 < res["ratio_mjx_over_native"] < 50  # both sides ran the same swings, timed
+    ratio = res["ratio_mjx_over_native"]  # None where the medians differ by less than the spread
+    assert ratio is None or 0.05 < ratio < 50  # both sides ran the same swings, timed
     assert set(res["ratio_by_population"]) == {"64", "256", "1024"}
+    assert all(len(r["seconds_each"]) == res["repeats"] for r in res["mjx"] + res["native"])
     assert {r["population"] for r in res["mjx"]} == {64, 256, 1024}
 
 
@@ -84,3 +86,21 @@ def test_ulnar_stop_holds_the_wrist_on_the_c_engine(built, cfg, timing):
     held, _, _ = native.trajectory(model.build(scfg), scfg, timing, scfg.sim.n_steps)
     assert free[:, c["q_wrist"]].max() > 150.0
     assert 140.0 < held[:, c["q_wrist"]].max() < 142.0
+
+
+def test_bench_gives_no_ratio_where_the_spread_is_larger_than_the_difference():
+    from swing_mjx import bench
+
+    def timed(seconds, spread, pop=100, steps=1000):
+        return {
+            "population": pop,
+            "seconds": seconds,
+            "spread_s": spread,
+            "steps_per_s": pop * steps / seconds,
+        }
+
+    assert bench.ratio(timed(1.0, 0.3), timed(1.2, 0.1)) is None  # 0.2 s apart, 0.3 s of noise
+    assert bench.ratio(timed(1.0, 0.05), timed(2.0, 0.1)) == 2.0  # 1 s apart, 0.1 s of noise
+    assert bench.ratio(timed(1.0, 0.0, pop=64), timed(4.0, 0.5, pop=256)) is None  # the same per member
+    times = bench._times(lambda: None, 3)
+    assert len(times["seconds_each"]) == 3 and times["spread_s"] >= 0

@@ -53,6 +53,7 @@ def test_a_diverging_report_keeps_stdout_json_and_the_cwd_clean(capsys, tmp_path
     assert rc == 0 and r["status"] == "diverged" and r["search"]["status"] in ("impact", "miss")
     assert "MuJoCo warning: Nan, Inf or huge value in QACC" in err and "QACC" not in out
     assert "sim.report_dt" in report.headline(r) and "sim.dt " not in report.headline(r)
+    assert r["headline"] == report.headline(r)  # the JSON carries the text's hint itself
     assert list(tmp_path.iterdir()) == []  # no MUJOCO_LOG.TXT
 
 
@@ -114,7 +115,9 @@ def test_validate_reports_rmse_and_fitness_without_speed_penalties(impact):
     rep, f = run.summary_report(objectives.VALIDATE, config.Penalty(), _summary(impact), ball)
     text = report.format_report(rep)
     assert "RMSE to the golfer torso 2.00  arm 1.00  club 3.00 deg" in text
-    assert f"fitness {f:.2f} -RMSE deg" in text and f == pytest.approx(-np.sqrt(14 / 3), rel=1e-6)
+    assert f"fitness {f:.2f} -RMSE deg (the report's swing" in text and f == pytest.approx(
+        -np.sqrt(14 / 3), rel=1e-6
+    )
     assert "penalties" not in text and "penalties" not in rep  # the -RMSE fitness has none
     speed, _ = run.summary_report(objectives.SPEED, config.Penalty(), _summary(True), ball)
     assert speed["penalties"]["face"] == pytest.approx(7.0)

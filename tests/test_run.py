@@ -31,6 +31,24 @@ def test_same_seed_same_result_and_resume_equals_uninterrupted(tiny, tmp_path):
     assert np.all(np.diff(best) >= 0)
 
 
+def test_a_resume_compiles_the_evaluation_once_as_a_fresh_run_does(tiny, tmp_path, caplog):
+    """The restored state has a fresh state's dtypes and placement (run.placed), so the resumed
+    run compiles its evaluate-and-tell once, on its first generation, not again on its second."""
+    import logging
+
+    import jax
+
+    cfg, prob, _ = tiny
+    run.optimise(prob, tmp_path / "r", step_fns=run.make_steps(prob), log=lambda s: None, stop_after=2)
+    caplog.set_level(logging.WARNING, logger="jax")
+    with jax.log_compiles(True):
+        run.optimise(prob, tmp_path / "r", resume=True, step_fns=run.make_steps(prob), log=lambda s: None)
+    compiled = [
+        r.getMessage() for r in caplog.records if r.getMessage().startswith("Compiling evaluate_tell")
+    ]
+    assert len(compiled) == 1, compiled
+
+
 def test_optimise_cli_writes_run_directory(tiny_cli_run, capsys):
     rc, out, stdout, stderr = tiny_cli_run
     assert rc == 0
@@ -455,6 +473,36 @@ def test_sigterm_while_writing_the_results_leaves_no_finished_run(
     assert (
         b["variables"] == a["variables"] and b["fitness"] == a["fitness"] and (out / "index.html").is_file()
     )
+
+
+def test_sigterm_while_a_simulation_writes_its_files_leaves_no_finished_run(tmp_path, monkeypatch, capsys):
+    """`simulate --out`: SIGTERM while the files are written ends at once with exit 75 and one line
+    giving the command that makes the directory again; no summary.json (written last), so
+    `report` calls it unfinished; the command given then finishes it."""
+    import os
+    import signal
+
+    from swing_mjx import commands, swingfiles
+
+    out = tmp_path / "one"
+    write_swing = swingfiles.write_swing
+
+    def term_while_writing(*a, **k):
+        os.kill(os.getpid(), signal.SIGTERM)
+        return write_swing(*a, **k)
+
+    monkeypatch.setattr(commands.swingfiles, "write_swing", term_while_writing)
+    assert cli.main(["simulate", "configs/quick.toml", "--out", str(out)]) == run.EXIT_INTERRUPTED
+    stop = [line for line in capsys.readouterr().err.splitlines() if "stopped by" in line]
+    assert stop == [
+        f"swing-mjx: stopped by SIGTERM; {out}/ is not finished: run it again with "
+        f"`swing-mjx simulate configs/quick.toml --out {out} --force`"
+    ]
+    assert not (out / "summary.json").exists() and signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+    assert cli.main(["report", str(out)]) == 2
+    monkeypatch.setattr(commands.swingfiles, "write_swing", write_swing)
+    assert cli.main(["simulate", "configs/quick.toml", "--out", str(out), "--force"]) == 0
+    assert (out / "summary.json").is_file() and (out / "index.html").is_file()
 
 
 def test_restarts_run_names_its_stop_and_resumes_to_the_uninterrupted_result(tmp_path):

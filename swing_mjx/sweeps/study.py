@@ -126,8 +126,11 @@ def _point_line(i: int, label: str, r: dict) -> str:
     rep = r["report"]
     gx = rep["clubhead_velocity_mps"][0] if rep.get("impact") else None
     gx_s = "no impact" if gx is None else f"Gx {gx:.2f} m/s"
+    report_fitness = rep.get("fitness")
+    by_report = "" if report_fitness is None else f", the report's fitness {report_fitness:.3f}"
     return (
-        f"  point {i} ({label}): {gx_s}, fitness {r['fitness']:.3f}, checks {rep.get('checks_passed', '-')}"
+        f"  point {i} ({label}): {gx_s}, the search's fitness {r['fitness']:.3f}{by_report}, "
+        f"checks {rep.get('checks_passed', '-')}"
     )
 
 
