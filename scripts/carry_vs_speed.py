@@ -18,7 +18,7 @@ import jax
 import jax.numpy as jnp
 
 from swing_mjx import config
-from swing_mjx.ball import flight, impact
+from swing_mjx.physics.ball import flight, impact
 
 GOLFERS = {"0.8": "slow", "1.0": "medium", "1": "medium", "1.2": "fast"}
 FLY = jax.jit(flight.fly, static_argnums=1)

@@ -7,7 +7,7 @@ Usage: python scripts/checks_near_optimum.py [CONFIG] [--slack 1.0] [--best F] [
 The speed objective ranks swings by Gx less their penalties; the paper's checks (checks.py) are not
 in it, and several swings of nearly equal fitness pass different checks (docs/open_elements.md,
 "The default's optima found by CMA-ES"). This script asks the converse question: searching the same
-eight genes (the four onsets and durations) by CMA-ES (swing_mjx/cmaes.py) from the config's
+eight genes (the four onsets and durations) by CMA-ES (swing_mjx/search/cmaes.py) from the config's
 [timing] (the default: `make run`'s optimum) or `--x0`, it minimises the checks' summed shortfall
 (`checks.score`, 0 = every check passes) plus `weight` per m/s of fitness below the best-known
 fitness less `slack` (`--only`: the shortfall of the named checks alone; `--speed`: the fitness
@@ -43,16 +43,10 @@ with contextlib.redirect_stdout(sys.stderr):
     import jax
     import jax.numpy as jnp
 
-    from swing_mjx import (
-        analysis,
-        checks,
-        cmaes,
-        config,
-        contributions,
-        controls,
-        model,
-        run,
-    )
+    from swing_mjx import config
+    from swing_mjx.measures import analysis, checks, contributions
+    from swing_mjx.physics import controls, model
+    from swing_mjx.search import cmaes, run
 
 STEP = "rk4:0.001"  # the members' integrator and step (--step)
 _W: dict = {}

@@ -12,7 +12,8 @@ import matplotlib.pyplot as plt
 import mujoco
 import numpy as np
 
-from swing_mjx import config, model, outcomes
+from swing_mjx import config
+from swing_mjx.physics import model, outcomes
 
 
 def main(path: str | None, sets: list[str]) -> None:

@@ -24,7 +24,10 @@ import time
 import numpy as np
 
 with contextlib.redirect_stdout(sys.stderr):
-    from swing_mjx import config, geometry, readings, run
+    from swing_mjx import config
+    from swing_mjx.measures import readings
+    from swing_mjx.physics import geometry
+    from swing_mjx.search import run
 
 # The whole range each open choice can take that a golfer's top of backswing allows (deg, m).
 # Sz azimuths outside 90-300 deg put the arm's lowest point behind the golfer at the address; the

@@ -15,7 +15,10 @@ import dataclasses
 import jax.numpy as jnp
 import numpy as np
 
-from swing_mjx import config, controls, kinematics, run, simulate
+from swing_mjx import config
+from swing_mjx.measures import kinematics
+from swing_mjx.physics import controls, simulate
+from swing_mjx.search import run
 
 TRUTH = "configs/golfer_example_truth.toml"  # the true controls (near the default's speed optimum)
 NOISE_DEG = 0.5

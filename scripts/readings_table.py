@@ -18,7 +18,7 @@ import sys
 from pathlib import Path
 
 with contextlib.redirect_stdout(sys.stderr):
-    from swing_mjx import readings
+    from swing_mjx.measures import readings
 
 CHOICES = (
     ("shoulder_axis_tilt_deg", "Sz tilt"),
@@ -31,7 +31,7 @@ CHOICES = (
     ("address_torso_deg", "torso addr"),
     ("ball_offset_x", "ball dx"),
 )
-SHORT = {"hub_height_m": "hub"}  # other columns: the check's name (swing_mjx/checks.py)
+SHORT = {"hub_height_m": "hub"}  # other columns: the check's name (swing_mjx/measures/checks.py)
 
 
 def main() -> int:

@@ -28,7 +28,8 @@ with contextlib.redirect_stdout(sys.stderr):
     from swing_mjx import cli
 
     cli.host_devices()  # one XLA device per core, as `swing-mjx optimise` runs (before jax starts)
-    from swing_mjx import config, polish, run
+    from swing_mjx import config
+    from swing_mjx.search import polish, run
 
 
 def race(cfg_path: str, sets: list[str], entry: str, seeds: list[int]) -> list[dict]:

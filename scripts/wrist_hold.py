@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from swing_mjx import cli, config
-from swing_mjx.sweeps import points
+from swing_mjx.studies.sweeps import points
 
 PAPER = "0,0.07,0.17,0.16,0.4,0.4,0.4,0"
 FIELDS = (
@@ -87,8 +87,8 @@ def crossing(rows: np.ndarray, b) -> dict:
     """Where the clubhead point first crosses the ball's plane toward the target, by the package's
     own impact rule (simulate.impact_from_rows): the time, the distance from the ball in the plane
     and the clubhead's velocity there."""
-    from swing_mjx import simulate
-    from swing_mjx.simulate import COL
+    from swing_mjx.physics import simulate
+    from swing_mjx.physics.simulate import COL
 
     s = simulate.impact_from_rows(rows, simulate.GeometryParams.from_built(b))
     if s is None:
@@ -118,8 +118,9 @@ def hinge_to_tz(b) -> float:
 
 def one(job: tuple) -> dict:
     keys, vals, sets, genes, integ, dt, until, horizon = job
-    from swing_mjx import controls, model, native, objectives
-    from swing_mjx.simulate import COL
+    from swing_mjx.measures import objectives
+    from swing_mjx.physics import controls, model, native
+    from swing_mjx.physics.simulate import COL
 
     over = list(sets) + [f'sim.integrator="{integ}"', f"sim.dt={dt}"]
     over += [f"{k}={json.dumps(v)}" for k, v in zip(keys, vals, strict=True)]

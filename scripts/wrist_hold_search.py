@@ -25,7 +25,10 @@ from pathlib import Path
 import numpy as np
 
 with contextlib.redirect_stdout(sys.stderr):
-    from swing_mjx import cli, config, geometry, model, readings, run
+    from swing_mjx import cli, config
+    from swing_mjx.measures import readings
+    from swing_mjx.physics import geometry, model
+    from swing_mjx.search import run
 
 
 def candidates(path: str, min_wrist: float, only: list[str], at_least: list[str], any_: bool) -> list[dict]:

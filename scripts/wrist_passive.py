@@ -21,8 +21,11 @@ import json
 import mujoco
 import numpy as np
 
-from swing_mjx import analysis, cli, config, controls, native, run
+from swing_mjx import cli, config
+from swing_mjx.measures import analysis
 from swing_mjx.names import PAPER_OFFSET
+from swing_mjx.physics import controls, native
+from swing_mjx.search import run
 
 COLS = ("t (s)", "Q_Wrist (deg)", "dQ_Wrist (rad/s)", "M_Wrist", "arm chain", "shaft", "velocity", "gravity")
 

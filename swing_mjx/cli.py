@@ -227,7 +227,10 @@ def _check_search(cfg, args: argparse.Namespace) -> None:
     golfer's file, a sweep's grid, memory, a step that does not diverge, and the population's split."""
     import jax
 
-    from . import config, engines, kinematics, native, objectives, run, strategies
+    from . import config
+    from .measures import kinematics, objectives
+    from .physics import native
+    from .search import engines, run, strategies
 
     cmd = args.cmd
     obj = objectives.get(cfg.optimiser.objective)
@@ -236,7 +239,7 @@ def _check_search(cfg, args: argparse.Namespace) -> None:
     if cmd in ("optimise", "validate") and obj.uses_golfer:
         kinematics.from_config(cfg.golfer)
     if cmd == "sweep":
-        from .sweeps import study
+        from .studies.sweeps import study
 
         prepared = study.prepare(cfg, args.quick, args.grid)
         study.point_configs(prepared)
@@ -256,7 +259,9 @@ def _check_search(cfg, args: argparse.Namespace) -> None:
 
 def _checked(args: argparse.Namespace):
     """The validated config of a command, and its run directory claimed (locked) where it has one."""
-    from . import config, distributed, geometry, run, rundir
+    from . import config, distributed, rundir
+    from .physics import geometry
+    from .search import run
 
     cfg = config.load(args.config, args.set)
     geometry.derive(cfg.geometry, cfg.segments, cfg.initial.q_deg)
@@ -282,7 +287,7 @@ def _checked(args: argparse.Namespace):
 
 
 def _resumable(ckpt: Path, cfg) -> bool:
-    from . import run
+    from .search import run
 
     if not ckpt.exists():
         return False
@@ -302,12 +307,12 @@ def _on_finished_runs(args) -> int:
     if args.cmd in ("plot", "report", "page"):
         return commands.finished_run(args.cmd, args.run_dir, getattr(args, "json", False))
     if args.cmd == "compare":
-        from . import compare
+        from .outputs import compare
 
         paths = compare.compare(args.runs, args.out)
         print(f"wrote {', '.join(str(p) for p in paths)}", file=sys.stderr)
         return 0
-    from . import animate
+    from .outputs import animate
 
     out = args.out or args.run_dir / "swing.gif"
     n = animate.from_run(args.run_dir, out, args.every, args.exaggerate, args.force)
@@ -317,15 +322,15 @@ def _on_finished_runs(args) -> int:
 
 def _bench(args, cfg) -> int:
     """`bench`: the engines' speed, or with `--solve` the time to the answer."""
-    from . import report
+    from .outputs import report
 
     if args.solve:
-        from . import solve_bench
+        from .studies import solve_bench
 
         res = solve_bench.solve(cfg, quick=args.quick, log=_log)
         print(report.to_json(res) if args.json else solve_bench.format_solve(res))
         return 0
-    from . import bench
+    from .studies import bench
 
     res = bench.run_bench(
         cfg,
@@ -344,7 +349,8 @@ def _input_error(args: argparse.Namespace) -> str | None:
     """An error in the arguments or in the config file alone, found before JAX and MuJoCo load: a
     run-directory flag without `--out`, the config's keys and values (and the geometry they give),
     and a finished-run command pointed at a run that has not finished. None when there is none."""
-    from . import config, geometry, rundir
+    from . import config, rundir
+    from .physics import geometry
 
     if args.cmd in ("simulate", "optimise", "validate", "sweep") and getattr(args, "out", None) is None:
         flags = (("--resume", "resume"), ("--force", "force"), ("--continue", "cont"))
@@ -376,7 +382,10 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     host_devices()
     _compilation_cache()
-    from . import commands, config, distributed, geometry, kinematics, run, rundir
+    from . import commands, config, distributed, rundir
+    from .measures import kinematics
+    from .physics import geometry
+    from .search import run
 
     errors = (
         config.ConfigError,

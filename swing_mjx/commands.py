@@ -10,21 +10,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import (
-    analysis,
-    cmaes,
-    config,
-    distributed,
-    engines,
-    export,
-    objectives,
-    pages,
-    plots,
-    report,
-    run,
-    rundir,
-    swingfiles,
-)
+from . import config, distributed, rundir
+from .measures import analysis, objectives
+from .outputs import export, pages, plots, report, swingfiles
+from .search import cmaes, engines, run
 
 
 def _log(s: str) -> None:
@@ -62,7 +51,7 @@ def _polish(prob: run.Problem, best: np.ndarray) -> dict | None:
     opt = prob.cfg.optimiser
     if opt.polish_steps <= 0:
         return None
-    from . import polish
+    from .search import polish
 
     _log(f"gradient polish of the GA's best ({opt.polish_steps} steps) ...")
     return polish.polish(prob, best, int(opt.polish_steps), opt.polish_lr, log=_log)
@@ -179,7 +168,7 @@ def sweep(
     grid: list[str] | None = None,
     resume: bool = False,
 ) -> int:
-    from .sweeps import study
+    from .studies.sweeps import study
 
     if out is not None and distributed.writer():
         rundir.record(out, cfg, argv)
@@ -264,7 +253,7 @@ def finished_run(cmd: str, run_dir: Path, as_json: bool) -> int:
         hist = np.loadtxt(run_dir / "history.csv", delimiter=",", skiprows=1, ndmin=2)
         paths.append(plots.convergence(hist, run_dir, obj.unit))
     if obj.uses_golfer and cfg.golfer.csv:
-        from . import kinematics
+        from .measures import kinematics
 
         paths.append(plots.golfer_fit(kinematics.from_config(cfg.golfer), rows, run_dir))
     _log(f"drew {len(paths)} figures in {run_dir}/")

@@ -11,7 +11,8 @@ os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "1")
 
 import pytest  # noqa: E402
 
-from swing_mjx import config, controls, model, simulate  # noqa: E402
+from swing_mjx import config
+from swing_mjx.physics import controls, model, simulate
 
 
 @pytest.fixture(scope="session")

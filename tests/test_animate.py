@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from swing_mjx import animate, cli
+from swing_mjx import cli
+from swing_mjx.outputs import animate
 
 
 def straight_then_bent() -> np.ndarray:

@@ -9,9 +9,10 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from swing_mjx import cli, config, objectives
-from swing_mjx.ball import flight, impact
-from swing_mjx.simulate import COL, NS, Summary
+from swing_mjx import cli, config
+from swing_mjx.measures import objectives
+from swing_mjx.physics.ball import flight, impact
+from swing_mjx.physics.simulate import COL, NS, Summary
 
 BC = config.Ball()
 FLY_JIT = jax.jit(flight.fly, static_argnums=1)

@@ -6,8 +6,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from swing_mjx import checks, geometry, model, outcomes, readings, report
+from swing_mjx.measures import checks, readings
 from swing_mjx.names import JOINTS
+from swing_mjx.outputs import report
+from swing_mjx.physics import geometry, model, outcomes
 
 T_IMP = 0.30
 

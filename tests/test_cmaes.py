@@ -5,7 +5,8 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from swing_mjx import cmaes, config, strategies
+from swing_mjx import config
+from swing_mjx.search import cmaes, strategies
 
 
 def run(f, n, pop, gens, seed=0, lo=-5.0, hi=5.0, sigma0=0.3):
@@ -84,7 +85,8 @@ def test_registry_names_and_one_line_for_an_unknown_strategy():
 
 def test_fixed_onsets_are_held_by_both_strategies():
     """optimiser.onset_fixed collapses the onsets' bounds: the GA and CMA-ES never move them."""
-    from swing_mjx import controls, objectives
+    from swing_mjx.measures import objectives
+    from swing_mjx.physics import controls
 
     cfg = config.load(overrides=["optimiser.onset_fixed=[0.0, 0.07, 0.17, 0.16]", "optimiser.population=16"])
     obj = objectives.get("speed")
@@ -109,7 +111,8 @@ def test_fixed_onsets_are_held_by_both_strategies():
 def test_one_gene_held_the_others_searched():
     """-1 in onset_fixed / duration_fixed leaves that gene on its bounds; any other negative is
     one clear line."""
-    from swing_mjx import controls, objectives
+    from swing_mjx.measures import objectives
+    from swing_mjx.physics import controls
 
     cfg = config.load(
         overrides=["optimiser.onset_fixed=[0, -1, -1, -1]", "optimiser.duration_fixed=[-1, -1, -1, 0]"]

@@ -6,7 +6,8 @@ import shutil
 
 from PIL import Image
 
-from swing_mjx import checks, cli
+from swing_mjx import cli
+from swing_mjx.measures import checks
 
 
 def test_compare_two_runs_differs_by_what_was_changed(tiny_cli_run, tmp_path, capsys):

@@ -3,9 +3,11 @@
 import numpy as np
 import pytest
 
-from swing_mjx import config, contributions, controls, model, native, simulate
+from swing_mjx import config
+from swing_mjx.measures import contributions
 from swing_mjx.names import JOINTS
-from swing_mjx.simulate import COL
+from swing_mjx.physics import controls, model, native, simulate
+from swing_mjx.physics.simulate import COL
 
 
 def _swing(built, cfg, n_steps=1500):

@@ -10,7 +10,8 @@ import sys
 import pytest
 from conftest import TINY
 
-from swing_mjx import cli, distributed, report
+from swing_mjx import cli, distributed
+from swing_mjx.outputs import report
 
 SETS = sum([["--set", s] for s in TINY], [])
 

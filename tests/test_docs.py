@@ -9,6 +9,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
 import check_docs  # noqa: E402
@@ -66,3 +68,13 @@ def test_the_readmes_python_example_runs(monkeypatch):
     scope: dict = {}
     exec(compile(blocks[0], "README.md", "exec"), scope)  # noqa: S102 (the README's own example)
     assert scope["cfg"].shaft.flex == "X" and scope["built"].mj.nq > 0
+
+
+@pytest.mark.slow
+def test_the_guides_python_example_runs(monkeypatch):
+    """docs/guide.md's Python block (64 swings in one vmap), run as written."""
+    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "docs/guide.md").read_text(), re.S)
+    monkeypatch.chdir(ROOT)
+    scope: dict = {}
+    exec(compile(blocks[0], "docs/guide.md", "exec"), scope)  # noqa: S102 (the guide's own example)
+    assert scope["fitness"].shape == (64,)

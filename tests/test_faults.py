@@ -15,7 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swing_mjx import cli, run
+from swing_mjx import cli
+from swing_mjx.search import run
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = [

@@ -11,7 +11,8 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from swing_mjx import config, kinematics
+from swing_mjx import config
+from swing_mjx.measures import kinematics
 
 KEYS = sorted(
     f"{name}.{key}" for name, sec in config.sections(config.Config()).items() for key in config.keys(sec)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from swing_mjx import kinematics as kin
+from swing_mjx.measures import kinematics as kin
 
 HEAD = "time (s), torso (deg), arm (deg), club (deg)"
 

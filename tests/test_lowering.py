@@ -9,7 +9,8 @@ import pytest
 from jax import lax
 from mujoco import mjx
 
-from swing_mjx import lowering, run
+from swing_mjx.physics import lowering
+from swing_mjx.search import run
 
 RNG = np.random.default_rng(0)
 

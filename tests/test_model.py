@@ -6,7 +6,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from swing_mjx import config, geometry, model, outcomes, shaft
+from swing_mjx import config
+from swing_mjx.physics import geometry, model, outcomes, shaft
 
 
 def pose(built, q_deg, shaft_q=None):

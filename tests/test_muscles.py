@@ -4,7 +4,8 @@ import jax
 import numpy as np
 import pytest
 
-from swing_mjx import config, muscles
+from swing_mjx import config
+from swing_mjx.physics import muscles
 
 TA, TD = 0.02, 0.04
 

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from swing_mjx import config, controls, model, native, simulate
+from swing_mjx import config
+from swing_mjx.physics import controls, model, native, simulate
 
 
 def test_population_rollout_matches_single_swing_loop(built, cfg, timing):
@@ -53,7 +54,7 @@ def test_bench_quick_json():
 
 def test_population_rollout_stops_after_every_members_impact(built, cfg, timing):
     """The stop rule of simulate.summary: the first check (every chunk) after the last impact."""
-    from swing_mjx import simulate
+    from swing_mjx.physics import simulate
 
     x = controls.ravel(timing, xp=np)
     late = x.copy()
@@ -89,7 +90,7 @@ def test_ulnar_stop_holds_the_wrist_on_the_c_engine(built, cfg, timing):
 
 
 def test_bench_gives_no_ratio_where_the_spread_is_larger_than_the_difference():
-    from swing_mjx import bench
+    from swing_mjx.studies import bench
 
     def timed(seconds, spread, pop=100, steps=1000):
         return {

@@ -3,7 +3,10 @@
 import numpy as np
 import pytest
 
-from swing_mjx import analysis, config, native_search, objectives, run, simulate
+from swing_mjx import config
+from swing_mjx.measures import analysis, objectives
+from swing_mjx.physics import simulate
+from swing_mjx.search import native_search, run
 
 
 @pytest.fixture(scope="module")
@@ -45,7 +48,7 @@ def test_rk4_rollout_scores_as_the_report_does(prob, params):
     report's own C-engine trajectory samples it: the same fitness to float64 rounding."""
     import jax
 
-    from swing_mjx import controls, native
+    from swing_mjx.physics import controls, native
 
     rk = run.make_problem(config.merge(prob.cfg, {"sim": {"integrator": "rk4", "dt": 0.0005}}))
     x0 = analysis.config_member(rk)
@@ -61,7 +64,7 @@ def test_rk4_rollout_scores_as_the_report_does(prob, params):
 def test_bench_solve_times_three_searches_to_one_answer():
     from conftest import TINY
 
-    from swing_mjx import solve_bench
+    from swing_mjx.studies import solve_bench
 
     cfg = config.load("configs/quick.toml", TINY + ["optimiser.generations=2"])
     res = solve_bench.solve(cfg, quick=False, log=lambda s: None, paper_budget=(8, 1))
@@ -99,7 +102,8 @@ def test_bench_solve_times_three_searches_to_one_answer():
 def test_engine_registry_and_one_line_for_bad_engines(capsys):
     from conftest import TINY
 
-    from swing_mjx import cli, engines
+    from swing_mjx import cli
+    from swing_mjx.search import engines
 
     assert set(engines.ENGINES) == {"mjx", "native"}
     with pytest.raises(config.ConfigError, match="optimiser.engine: 'cuda' is not one of mjx, native"):

@@ -6,8 +6,9 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from swing_mjx import config, objectives
-from swing_mjx.simulate import COL, NS, Summary
+from swing_mjx import config
+from swing_mjx.measures import objectives
+from swing_mjx.physics.simulate import COL, NS, Summary
 
 BALL = jnp.asarray([0.2, -1.0, 0.03])
 PEN = config.Penalty()
@@ -118,7 +119,7 @@ def _at(**fields):
     ],
 )
 def test_report_status_names_what_happened_at_the_ball(kw, status, field, value):
-    from swing_mjx import report
+    from swing_mjx.outputs import report
 
     r = report.swing_report(summary(**kw), ball=np.asarray(BALL), miss_tolerance=PEN.miss_tolerance)
     assert r["status"] == status
@@ -135,7 +136,7 @@ def test_report_status_names_what_happened_at_the_ball(kw, status, field, value)
 
 
 def test_strict_json_turns_every_non_finite_number_into_null():
-    from swing_mjx import report
+    from swing_mjx.outputs import report
 
     text = report.to_json(
         {"a": float("nan"), "b": [1.0, float("inf")], "c": np.float32(-np.inf), "d": np.arange(2)}
@@ -144,7 +145,8 @@ def test_strict_json_turns_every_non_finite_number_into_null():
 
 
 def test_validation_result_reports_rmse_scales_and_fit():
-    from swing_mjx import report, run
+    from swing_mjx.outputs import report
+    from swing_mjx.search import run
 
     s = summary(sse=jnp.asarray([4.0, 16.0, 36.0]) * 10, n_ref=10)
     rep, f = run.summary_report(objectives.VALIDATE, PEN, s, BALL)

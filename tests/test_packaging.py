@@ -30,6 +30,6 @@ def test_the_wheel_holds_every_module(tmp_path):
         for p in pkg.rglob("*")
         if p.is_file() and "__pycache__" not in p.parts and p.suffix == ".py"
     }
-    assert any(w.startswith("swing_mjx/sweeps/") for w in wanted)  # the checkout has subpackages
+    assert any(w.startswith("swing_mjx/studies/sweeps/") for w in wanted)  # the checkout has subpackages
     missing = sorted(wanted - names)
     assert not missing, f"not in the wheel: {missing}"

@@ -6,8 +6,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from swing_mjx import config, model, native, run, simulate
-from swing_mjx.simulate import COL
+from swing_mjx import config
+from swing_mjx.physics import model, native, simulate
+from swing_mjx.physics.simulate import COL
+from swing_mjx.search import run
 
 
 @pytest.fixture(scope="module")

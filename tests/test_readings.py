@@ -6,7 +6,9 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from swing_mjx import geometry, readings, run, simulate
+from swing_mjx.measures import readings
+from swing_mjx.physics import geometry, simulate
+from swing_mjx.search import run
 
 OTHER = {
     "wrist_axis_deg": 25.0,

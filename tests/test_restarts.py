@@ -11,7 +11,8 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from swing_mjx import cmaes, config, restarts, strategies
+from swing_mjx import config
+from swing_mjx.search import cmaes, restarts, strategies
 
 cma = pytest.importorskip("cma")
 

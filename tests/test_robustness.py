@@ -10,9 +10,12 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from swing_mjx import cli, config, kinematics, objectives, report, run
-from swing_mjx.simulate import COL, NS, Summary
-from swing_mjx.sweeps import flexes as sweep
+from swing_mjx import cli, config
+from swing_mjx.measures import kinematics, objectives
+from swing_mjx.outputs import report
+from swing_mjx.physics.simulate import COL, NS, Summary
+from swing_mjx.search import run
+from swing_mjx.studies.sweeps import flexes as sweep
 
 PAPER = str(Path("configs/paper.toml").resolve())
 
@@ -208,7 +211,10 @@ def test_export_model_onto_a_directory_is_one_line(tmp_path, capsys, force):
 
 def test_importing_the_package_prints_nothing():
     r = subprocess.run(
-        [sys.executable, "-c", "import swing_mjx.simulate"], capture_output=True, text=True, check=True
+        [sys.executable, "-c", "import swing_mjx.physics.simulate"],
+        capture_output=True,
+        text=True,
+        check=True,
     )
     assert r.stdout == "" and "warp" not in r.stderr
 

@@ -7,7 +7,9 @@ import numpy as np
 import pytest
 from conftest import TINY
 
-from swing_mjx import cli, config, report, run
+from swing_mjx import cli, config
+from swing_mjx.outputs import report
+from swing_mjx.search import run
 
 
 @pytest.fixture(scope="module")
@@ -147,7 +149,8 @@ def test_exports_open_in_their_readers(simulated):
     """The trajectory CSV (units in the header), the OpenSim .mot and the MJCF of a run."""
     import mujoco
 
-    from swing_mjx import export, model
+    from swing_mjx.outputs import export
+    from swing_mjx.physics import model
 
     r, out = simulated
     z = np.load(out / "trajectory.npz")
@@ -205,7 +208,7 @@ def test_report_and_config_list(simulated, capsys):
 
 @pytest.mark.slow
 def test_gradient_polish_never_returns_worse(tiny):
-    from swing_mjx import polish
+    from swing_mjx.search import polish
 
     cfg, prob, steps = tiny
     a = run.optimise(prob, None, step_fns=steps, log=lambda s: None)
@@ -446,7 +449,8 @@ def test_sigterm_while_writing_the_results_leaves_no_finished_run(
     import os
     import signal
 
-    from swing_mjx import commands, swingfiles
+    from swing_mjx import commands
+    from swing_mjx.outputs import swingfiles
 
     out = tmp_path / "run"
     args = ["optimise", "configs/quick.toml", "--json", "--out", str(out)] + sum(
@@ -482,7 +486,8 @@ def test_sigterm_while_a_simulation_writes_its_files_leaves_no_finished_run(tmp_
     import os
     import signal
 
-    from swing_mjx import commands, swingfiles
+    from swing_mjx import commands
+    from swing_mjx.outputs import swingfiles
 
     out = tmp_path / "one"
     write_swing = swingfiles.write_swing

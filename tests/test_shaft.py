@@ -6,9 +6,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from swing_mjx import config, shaft, simulate
-from swing_mjx.sweeps import flexes as flex_sweep
-from swing_mjx.sweeps import study
+from swing_mjx import config
+from swing_mjx.physics import shaft, simulate
+from swing_mjx.studies.sweeps import flexes as flex_sweep
+from swing_mjx.studies.sweeps import study
 
 
 def clamped_frequency_cpm(cfg: config.Config) -> float:

@@ -10,8 +10,11 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from swing_mjx import config, controls, objectives, run, simulate
-from swing_mjx.simulate import COL
+from swing_mjx import config
+from swing_mjx.measures import objectives
+from swing_mjx.physics import controls, simulate
+from swing_mjx.physics.simulate import COL
+from swing_mjx.search import run
 
 PKG = pathlib.Path(__file__).resolve().parent.parent / "swing_mjx"
 
@@ -75,8 +78,20 @@ def _package_imports() -> dict[str, set[str]]:
 
 def test_the_import_graph_sees_subpackages():
     graph = _package_imports()
-    assert "sweeps.points" in graph and "config" in graph["sweeps.points"]
-    assert "sweeps.points" in graph["sweeps.search"] or "run" in graph["sweeps.search"]
+    assert "studies.sweeps.points" in graph and "config" in graph["studies.sweeps.points"]
+    assert (
+        "search.run" in graph["studies.sweeps.search"]
+        and "physics.simulate" in graph["studies.sweeps.search"]
+    )
+
+
+def test_the_package_shows_its_layers_as_folders():
+    """The model and simulation, the measures, the search, the outputs and the studies each a
+    subpackage; at most 12 modules at the top (the app: cli, commands, and what every layer shares)."""
+    layers = {d.name for d in PKG.iterdir() if (d / "__init__.py").is_file()}
+    assert {"physics", "measures", "search", "outputs", "studies"} <= layers
+    top = sorted(p.name for p in PKG.glob("*.py"))
+    assert len(top) <= 12, top
 
 
 def test_no_import_circles():

@@ -16,8 +16,10 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from swing_mjx import cli, config, model, run
-from swing_mjx.sweeps import points, search, study
+from swing_mjx import cli, config
+from swing_mjx.physics import model
+from swing_mjx.search import run
+from swing_mjx.studies.sweeps import points, search, study
 
 TINY = ["sim.horizon=0.3", "sim.dt=0.0005", "sweep.population=8", "optimiser.checkpoint_every=1"]
 GRID = 'sweep.grid=["timing.tm_scale=0.9,1.1", "shaft.flex=R,X"]'

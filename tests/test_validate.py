@@ -4,7 +4,9 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from swing_mjx import config, controls, run
+from swing_mjx import config
+from swing_mjx.physics import controls
+from swing_mjx.search import run
 
 
 def test_true_controls_fit_the_synthetic_golfer_and_perturbed_ones_do_not():

@@ -11,7 +11,8 @@ import jax
 import jax.numpy as jnp
 from mujoco import mjx
 
-from swing_mjx import config, model
+from swing_mjx import config
+from swing_mjx.physics import model
 
 
 def main(p: int = 1024) -> None:

@@ -26,7 +26,8 @@ def worker(args: argparse.Namespace) -> None:
         import mujoco.mjx  # noqa: F401
     import jax
 
-    from swing_mjx import config, distributed, run
+    from swing_mjx import config, distributed
+    from swing_mjx.search import run
 
     if args.processes > 1:
         distributed.initialize(distributed.Cluster(f"127.0.0.1:{args.port}", args.processes, args.process_id))

@@ -16,7 +16,8 @@ import time
 
 import numpy as np
 
-from swing_mjx import config, controls, model, native, simulate
+from swing_mjx import config
+from swing_mjx.physics import controls, model, native, simulate
 
 C = simulate.COL
 DTS = (0.0001, 0.0002, 0.00025, 0.0004, 0.0005, 0.0008, 0.001)

@@ -19,8 +19,10 @@ with contextlib.redirect_stdout(sys.stderr):
 import jax
 import jax.numpy as jnp
 
-from swing_mjx import config, lowering, muscles, run, simulate
+from swing_mjx import config
 from swing_mjx.names import PAPER_OFFSET
+from swing_mjx.physics import lowering, muscles, simulate
+from swing_mjx.search import run
 
 STEPS = 200
 

@@ -33,7 +33,10 @@ with contextlib.redirect_stdout(sys.stderr):
     import jax
     import jax.numpy as jnp
 
-    from swing_mjx import config, controls, model, native, objectives, run, simulate
+    from swing_mjx import config
+    from swing_mjx.measures import objectives
+    from swing_mjx.physics import controls, model, native, simulate
+    from swing_mjx.search import run
 
 CANDIDATES = [("euler", dt) for dt in (0.0002, 0.0004, 0.0005, 0.0008, 0.001)] + [
     ("rk4", 0.0005),

@@ -16,7 +16,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from swing_mjx import config
-from swing_mjx.ball import flight, impact
+from swing_mjx.physics.ball import flight, impact
 
 BC = config.Ball()
 FLY = jax.jit(flight.fly, static_argnums=1)

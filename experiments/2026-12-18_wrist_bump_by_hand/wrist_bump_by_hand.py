@@ -15,7 +15,8 @@ import argparse
 import mujoco
 import numpy as np
 
-from swing_mjx import config, model, shaft
+from swing_mjx import config
+from swing_mjx.physics import model, shaft
 
 
 def club_numbers(cfg: config.Config) -> dict:

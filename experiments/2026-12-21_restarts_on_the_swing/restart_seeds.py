@@ -17,7 +17,9 @@ import time
 
 import numpy as np
 
-from swing_mjx import analysis, config, engines, run
+from swing_mjx import config
+from swing_mjx.measures import analysis
+from swing_mjx.search import engines, run
 
 BASE = [
     'optimiser.strategy="restarts"',

@@ -1,0 +1,82 @@
+"""Where the clubhead speed comes from: a segment-contribution (induced-velocity) analysis.
+
+The clubhead point's velocity is linear in the joint speeds, `v = J(q) qdot`, so at impact it splits
+exactly into one term per degree of freedom: each column of the point Jacobian times that joint's
+speed. Grouped as the paper's joints (torso, shoulder, arm, wrist) plus the shaft's six bending
+joints together ("shaft": the recoil of the flexible club), the five vectors sum to the clubhead
+velocity. Beside it, the work each muscle torque generator did up to impact,
+`W_i = sum_k tau_i(t_k) qdot_i(t_k) dt`, which says which generator put the energy in (MacKenzie
+& Sprigings 2009 discuss the proximal-to-distal sequencing this quantifies).
+
+Both are computed on MuJoCo's C engine from a stored trajectory (qpos, qvel per step), the
+velocity split interpolated between the two steps that bracket impact like every other impact value.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from ..names import JOINTS
+from ..physics import model
+from ..physics.simulate import COL
+
+SOURCES = ("torso", "shoulder", "arm", "wrist", "shaft")
+
+
+def _split_at(built: model.Built, d: mujoco.MjData, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
+    """(5, 3): the clubhead point's velocity from each source at one state (m/s)."""
+    m = built.mj
+    d.qpos[:], d.qvel[:] = qpos, qvel
+    mujoco.mj_kinematics(m, d)
+    mujoco.mj_comPos(m, d)
+    distal = m.body("club_distal").id
+    rc = d.xpos[distal] + d.xmat[distal].reshape(3, 3)[:, 2] * built.head_depth
+    jacp = np.zeros((3, m.nv))
+    mujoco.mj_jac(m, d, jacp, None, rc, distal)
+    per_dof = jacp * qvel[None, :]  # (3, nv)
+    out = np.zeros((len(SOURCES), 3))
+    out[:4] = per_dof[:, :4].T
+    out[4] = per_dof[:, 4:].sum(axis=1)
+    return out
+
+
+def velocity_split(
+    built: model.Built, qpos: np.ndarray, qvel: np.ndarray, t: np.ndarray, t_impact: float
+) -> np.ndarray:
+    """(5, 3) contributions at impact, interpolated between the bracketing steps (rows at `t`)."""
+    k = int(np.searchsorted(t, t_impact, side="right"))  # t[k-1] <= t_impact < t[k]
+    k = min(max(k, 1), len(t) - 1)
+    alpha = float(np.clip((t_impact - t[k - 1]) / (t[k] - t[k - 1]), 0.0, 1.0))
+    d = mujoco.MjData(built.mj)
+    a = _split_at(built, d, qpos[k - 1], qvel[k - 1])
+    b = _split_at(built, d, qpos[k], qvel[k])
+    return a + alpha * (b - a)
+
+
+def generator_work(rows: np.ndarray, t_impact: float | None, dt: float) -> np.ndarray:
+    """(4,) work (J) of each muscle torque generator from the top to impact (or the horizon)."""
+    t = rows[:, COL["t"]]
+    use = t < t_impact if t_impact is not None else np.ones(len(t), bool)
+    tau = rows[use, COL["tau_torso"] : COL["tau_wrist"] + 1]
+    qd = rows[use, COL["qd_torso"] : COL["qd_wrist"] + 1]
+    return (tau * qd).sum(axis=0) * dt
+
+
+def report(
+    built: model.Built, rows: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, t_impact: float | None
+) -> dict:
+    """`velocity_contribution_mps` (per source `[x, y, z]`, null without impact),
+    `generator_work_j` (per generator) and the `address` the geometry implies, for a swing report."""
+    dt = float(built.mj.opt.timestep)
+    work = generator_work(rows, t_impact, dt)
+    out: dict = {
+        "generator_work_j": {j: float(w) for j, w in zip(JOINTS, work)},
+        "address": model.address_summary(built),
+    }
+    if t_impact is None:
+        out["velocity_contribution_mps"] = None
+        return out
+    split = velocity_split(built, qpos, qvel, rows[:, COL["t"]], t_impact)
+    out["velocity_contribution_mps"] = {s: [float(x) for x in v] for s, v in zip(SOURCES, split)}
+    return out

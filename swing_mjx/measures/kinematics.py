@@ -1,0 +1,150 @@
+"""A golfer's measured 2D kinematics: reading, filtering and polynomial fitting (paper sec. 2.1, 2.5).
+
+The CSV holds time and the three absolute 2D angles (torso, lead arm, club) as the paper's camera
+saw them, from the top of the backswing to impact. Its header names the columns with units:
+`time (s), torso (deg), arm (deg), club (deg)`. Each angle is low-pass filtered (Butterworth,
+fourth order overall: a second-order filter run forward and backward, which also removes the phase
+lag), the downswing starts at the first torso rotation toward the target, and each curve is fitted
+by a polynomial (6th degree, as the paper) in downswing time, whose R^2 is reported.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.signal import butter, filtfilt
+
+from .. import config
+
+HEADER = ("time (s)", "torso (deg)", "arm (deg)", "club (deg)")
+# a downswing turns the torso, arm and club through tens to hundreds of degrees; a file whose every
+# angle spans less than 2 pi holds radians
+RADIAN_SPAN = 2 * math.pi
+
+
+class KinematicsError(config.OneLineError):
+    """A malformed golfer file; the message is one line saying what and where."""
+
+
+@dataclass(frozen=True)
+class GolferFit:
+    t: np.ndarray  # downswing time of each sample (s)
+    angles: np.ndarray  # (n, 3) filtered angles (deg)
+    raw: np.ndarray  # (n, 3) raw angles (deg)
+    coef: np.ndarray  # (3, degree + 1), highest power first
+    r2: np.ndarray  # (3,)
+    t_end: float
+
+
+def _norm(h: str) -> str:
+    return " ".join(h.strip().lower().split())
+
+
+def read_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
+    """Time (s) and angles (n, 3) in degrees; raises KinematicsError naming the file and line."""
+    p = Path(path)
+    try:
+        text = p.read_text()
+    except OSError as e:
+        raise KinematicsError(f"golfer file '{p}': cannot read ({e.strerror})") from None
+    rows = [
+        (n, r)
+        for n, r in enumerate(csv.reader(text.splitlines()), start=1)
+        if r and not r[0].lstrip().startswith("#")
+    ]
+    if not rows:
+        raise KinematicsError(f"golfer file '{p}': empty")
+    n_head, head_row = rows[0]
+    if tuple(_norm(h) for h in head_row) != HEADER:
+        raise KinematicsError(
+            f"golfer file '{p}' line {n_head}: header must be '{', '.join(HEADER)}' "
+            f"(got '{', '.join(head_row)}')"
+        )
+    data, lines = [], []
+    for i, r in rows[1:]:
+        if len(r) != 4:
+            raise KinematicsError(f"golfer file '{p}' line {i}: expected 4 values, got {len(r)}")
+        try:
+            vals = [float(x) for x in r]
+        except ValueError:
+            raise KinematicsError(f"golfer file '{p}' line {i}: not a number in {r!r}") from None
+        if not all(math.isfinite(v) for v in vals):
+            raise KinematicsError(f"golfer file '{p}' line {i}: non-finite value in {r!r}")
+        data.append(vals)
+        lines.append(i)
+    if len(data) < 20:
+        raise KinematicsError(f"golfer file '{p}': need at least 20 samples (got {len(data)})")
+    a = np.asarray(data)
+    if np.any(np.diff(a[:, 0]) <= 0):
+        i = lines[int(np.argmax(np.diff(a[:, 0]) <= 0)) + 1]
+        raise KinematicsError(f"golfer file '{p}' line {i}: time must increase")
+    span = np.ptp(a[:, 1:], axis=0)
+    if np.all(span < RADIAN_SPAN):
+        raise KinematicsError(
+            f"golfer file '{p}': every angle spans under {RADIAN_SPAN:.2f} over the file "
+            f"(torso {span[0]:.2f}, arm {span[1]:.2f}, club {span[2]:.2f}): radians under a (deg) header? "
+            "convert to degrees"
+        )
+    return a[:, 0], a[:, 1:]
+
+
+def fit(t: np.ndarray, ang: np.ndarray, cutoff_hz: float, degree: int, start: str = "torso") -> GolferFit:
+    """Filter, find the downswing start and fit each angle by a polynomial in downswing time.
+
+    `start="torso"`: the downswing starts at the first torso rotation toward the target (the
+    paper); `start="file"`: at the file's first sample."""
+    fs = 1.0 / np.median(np.diff(t))
+    if not cutoff_hz < fs / 2:
+        raise KinematicsError(
+            f"config key 'golfer.cutoff_hz' ({cutoff_hz:g} Hz) must be below the samples' Nyquist frequency "
+            f"({fs / 2:.3g} Hz)"
+        )
+    b, a = butter(2, cutoff_hz / (fs / 2))
+    padlen = len(t) - 1  # a long odd extension: far smaller end transients than the default
+    filt = np.column_stack([filtfilt(b, a, ang[:, k], padlen=padlen) for k in range(3)])
+    # the torso angle grows toward the target in the downswing: start where it first rises
+    d = np.diff(filt[:, 0])
+    i0 = (int(np.argmax(d > 0)) if np.any(d > 0) else 0) if start == "torso" else 0
+    tt = t[i0:] - t[i0]
+    coef = np.zeros((3, degree + 1))
+    r2 = np.zeros(3)
+    for k in range(3):
+        y = filt[i0:, k]
+        coef[k] = np.polyfit(tt, y, degree)
+        res = y - np.polyval(coef[k], tt)
+        r2[k] = 1.0 - np.sum(res**2) / np.sum((y - y.mean()) ** 2)
+    return GolferFit(t=tt, angles=filt[i0:], raw=ang[i0:], coef=coef, r2=r2, t_end=float(tt[-1]))
+
+
+MAX_SPAN_S = 10.0  # a downswing file spans well under a second or two
+
+
+def load(path: str | Path, cutoff_hz: float, degree: int, start: str = "torso") -> GolferFit:
+    t, ang = read_csv(path)
+    span = float(t[-1] - t[0])
+    if span > MAX_SPAN_S:
+        raise KinematicsError(
+            f"golfer file '{path}': its times span {span:g} s, not a downswing: the time column is in "
+            "seconds (were these milliseconds?)"
+        )
+    try:
+        return fit(t, ang, cutoff_hz, degree, start)
+    except KinematicsError as e:
+        raise KinematicsError(f"golfer file '{path}': {e}") from None
+
+
+def from_config(g: config.Golfer) -> GolferFit:
+    """The config's golfer (`[golfer]`), fitted; ConfigError if none is named."""
+    if not g.csv:
+        raise config.ConfigError("config key 'golfer.csv': the validation run needs a golfer file (got '')")
+    return load(g.csv, g.cutoff_hz, g.poly_degree, g.start)
+
+
+def write_csv(path: str | Path, t: np.ndarray, ang: np.ndarray, comment: str = "") -> None:
+    lines = [f"# {c}" for c in comment.splitlines()] + [", ".join(HEADER)]
+    lines += [f"{a:.4f}, {b:.4f}, {c:.4f}, {d:.4f}" for a, (b, c, d) in zip(t, ang)]
+    Path(path).write_text("\n".join(lines) + "\n")

@@ -1,0 +1,256 @@
+"""One swing's outcomes as a plain dict (the JSON the CLI prints), from a streamed Summary.
+
+Every report has a `status`: "impact" (the clubhead crossed the ball's plane toward the target
+within `miss_tolerance` of the ball), "miss" (it crossed, `miss_distance_m` away), "no_impact" (it
+never crossed; `short_of_ball_m`) or "diverged" (the simulation went non-finite: a smaller
+`sim.dt`). `to_json` writes strict JSON: non-finite numbers become null.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+import jax.numpy as jnp
+import numpy as np
+
+from ..measures import checks, objectives
+from ..names import JOINTS
+from ..physics import model
+from ..physics.simulate import COL, Summary
+
+STATUSES = ("impact", "miss", "no_impact", "diverged")
+
+
+def status(s: Summary, ball: np.ndarray | None, miss_tolerance: float) -> dict:
+    """The swing's status and, where it applies, how far it missed or stayed short (m)."""
+    if not bool(s.finite):
+        return {"status": "diverged"}
+    if not bool(s.impact):
+        out: dict[str, Any] = {"status": "no_impact"}
+        if ball is not None:
+            out["short_of_ball_m"] = float(objectives.short_of_ball(s, jnp.asarray(ball)))
+        return out
+    if ball is None:
+        return {"status": "impact"}
+    miss = float(objectives.miss_distance(s, jnp.asarray(ball)))
+    return {"status": "impact" if miss <= miss_tolerance else "miss", "miss_distance_m": miss}
+
+
+def swing_report(
+    s: Summary,
+    fitness: float | None = None,
+    penalties: dict | None = None,
+    ball: np.ndarray | None = None,
+    miss_tolerance: float = 0.03,
+) -> dict:
+    at = np.asarray(s.at_impact, float)
+    hit = bool(s.impact) and bool(s.finite)
+
+    def v(k: str) -> float | None:
+        return float(at[COL[k]]) if hit else None
+
+    vel = [v("v_x"), v("v_y"), v("v_z")]
+    out = {
+        **status(s, ball, miss_tolerance),
+        "impact": hit,
+        "finite": bool(s.finite),
+        "impact_time_s": v("t"),
+        "clubhead_velocity_mps": vel,
+        "clubhead_speed_mps": float(np.linalg.norm(vel)) if hit else None,
+        "clubhead_point_at_impact_m": [v("rc_x"), v("rc_y"), v("rc_z")],
+        "q_at_impact_deg": {j: v(f"q_{j}") for j in JOINTS},
+        "peak_torque_nm": {j: float(x) for j, x in zip(JOINTS, np.asarray(s.torque_peak))},
+        "q_min_deg": {j: float(x) for j, x in zip(JOINTS, np.asarray(jnp.rad2deg(s.q_min)))},
+        "shaft_deflection_cm": {
+            "toe_max": 100 * float(s.toe_max),
+            "toe_at_impact": 100 * v("toe") if hit else None,
+            "lead_lag_min": 100 * float(s.lead_min),
+            "lead_at_impact": 100 * v("lead") if hit else None,
+        },
+        "swing_plane_deg": {"max": float(s.plane_max), "at_impact": v("plane")},
+        "face_angle_deg": v("face"),
+        "dynamic_loft_deg": v("loft"),
+        "loft_change_deg": v("loft_change"),
+        "lie_change_deg": v("lie"),
+        "radial_wrist_force_at_impact_n": v("radial"),
+    }
+    if fitness is not None:
+        out["fitness"] = float(fitness)
+    if penalties is not None:
+        out["penalties"] = {k: float(x) for k, x in penalties.items()}
+    return out
+
+
+def to_json(obj: Any, indent: int | None = None) -> str:
+    """Strict JSON (RFC 8259): NaN and infinities as null."""
+
+    def clean(x: Any) -> Any:
+        if isinstance(x, dict):
+            return {k: clean(v) for k, v in x.items()}
+        if isinstance(x, (list, tuple)):
+            return [clean(v) for v in x]
+        if isinstance(x, (np.generic, np.ndarray)):
+            return clean(x.tolist())
+        if isinstance(x, float) and not math.isfinite(x):
+            return None
+        return x
+
+    return json.dumps(clean(obj), indent=indent, allow_nan=False)
+
+
+def _with(r: dict) -> str:
+    sw = r.get("simulated_with")
+    return f", {_step(sw)}" if sw else ""
+
+
+def _step(block: dict) -> str:
+    return f"{block['integrator']}, dt {1000 * block['dt_s']:g} ms"
+
+
+def headline(r: dict) -> str:
+    """One line on what happened at the ball (the report's swing; a diverged search says so first)."""
+    st = r.get("status", "impact" if r["impact"] else "no_impact")
+    search = r.get("search")
+    lead = ""
+    if search and search["status"] == "diverged" and st != "diverged":
+        lead = f"WARNING: the search's swing ({_step(search)}) diverged: make sim.dt smaller. "
+    if st == "diverged":
+        sw = r.get("simulated_with")
+        at = f" ({_step(sw)})" if sw else ""
+        return lead + f"diverged: the report's swing{at} went non-finite (try a smaller sim.report_dt)"
+    if st == "no_impact":
+        near = r.get("short_of_ball_m")
+        far = f"; it came within {near:.3f} m of the ball" if near is not None else ""
+        return lead + f"no impact: the clubhead never crossed the ball's plane toward the target{far}"
+    t = r["impact_time_s"]
+    if st == "miss":
+        return (
+            lead
+            + f"MISS: the clubhead crossed the ball's plane at {t:.3f} s, {r['miss_distance_m']:.3f} m from the ball"
+        )
+    return lead + f"impact at {t:.3f} s"
+
+
+def search_line(r: dict) -> str | None:
+    """The search setting's status and fitness, where the report's swing was re-simulated."""
+    search = r.get("search")
+    if not search:
+        return None
+    f = search.get("fitness")
+    fit = f", fitness {f:.2f}" if f is not None and math.isfinite(f) and f > objectives.WORST else ""
+    st = search["status"]
+    if st == "miss" and search.get("miss_distance_m") is not None:
+        st = f"miss by {100 * search['miss_distance_m']:.1f} cm"  # beyond penalty.miss_tolerance
+    return f"search's swing     {st} ({_step(search)}){fit}"
+
+
+def _impact_lines(r: dict) -> list[str]:
+    vx, vy, vz = r["clubhead_velocity_mps"]
+    q = r["q_at_impact_deg"]
+    d = r["shaft_deflection_cm"]
+    return [
+        f"clubhead velocity  Gx {vx:6.1f}  Gy {vy:6.1f}  Gz {vz:6.1f} m/s  (speed {r['clubhead_speed_mps']:.1f})",
+        "angles at impact   " + "  ".join(f"{k} {x:6.1f}" for k, x in q.items()) + " deg",
+        "peak torques       " + "  ".join(f"{k} {x:5.0f}" for k, x in r["peak_torque_nm"].items()) + " N m",
+        f"shaft deflection   toe max {d['toe_max']:.1f}, toe at impact {d['toe_at_impact']:.1f}, "
+        f"lag max {d['lead_lag_min']:.1f}, lead at impact {d['lead_at_impact']:.1f} cm",
+        f"swing plane        max {r['swing_plane_deg']['max']:.1f}, at impact {r['swing_plane_deg']['at_impact']:.1f} deg",
+        f"face angle {r['face_angle_deg']:.1f} deg (open +), dynamic loft {r['dynamic_loft_deg']:.1f} deg "
+        f"({r['loft_change_deg']:+.1f} from static), lie change {r['lie_change_deg']:+.1f} deg (toe up +), "
+        f"radial wrist force {r['radial_wrist_force_at_impact_n']:.0f} N",
+    ]
+
+
+def address_line(a: dict) -> str:
+    """The address the geometry implies: the hub's height (flagged outside a driver address's
+    `model.HUB_HEIGHT_M`), the ball's horizontal distance from the hub, the paper angles there and
+    the wrist hinge's angle from the face normal."""
+    h = a["hub_height_m"]
+    lo, hi = model.HUB_HEIGHT_M
+    flag = "" if model.driver_address(h) else f" (NOT a driver address: {lo:g}-{hi:g})"
+    out = math.hypot(a["ball_m"][0], a["ball_m"][1])
+    q = "  ".join(f"{k} {x:.1f}" for k, x in a["q_deg"].items())
+    return (
+        f"address            hub {h:.2f} m up{flag}, ball {out:.2f} m out; {q} deg; "
+        f"hinge {a['wrist_hinge_to_face_deg']:.1f} deg from the face normal"
+    )
+
+
+def ball_lines(b: dict) -> list[str]:
+    """The ball's launch and flight (objective `carry`)."""
+    landed = "" if b["landed"] else " (not landed within ball.flight_horizon)"
+    return [
+        f"ball launch        {b['ball_speed_mps']:.1f} m/s at {b['launch_angle_deg']:.1f} deg up, "
+        f"{b['launch_direction_deg']:+.1f} deg toward +y; backspin {b['backspin_rpm']:.0f} rpm, "
+        f"sidespin {b['sidespin_rpm']:+.0f} rpm",
+        f"ball flight        carry {b['carry_m']:.1f} m{landed}, lateral {b['lateral_m']:+.1f} m, "
+        f"apex {b['apex_m']:.1f} m, landing {b['landing_angle_deg']:.1f} deg after {b['flight_time_s']:.2f} s",
+    ]
+
+
+def format_report(r: dict) -> str:
+    """A short human-readable summary: what happened at the ball, the impact's figures where there
+    was one, the search's own swing, the address the geometry implies, where the speed came from,
+    the RMSE to a golfer, the paper's checks, and the fitness (with the penalties of an objective
+    that has them)."""
+    lines = [headline(r)] + (_impact_lines(r) if r["impact"] else [])
+    if search_line(r):
+        lines.append(search_line(r))
+    if r.get("address"):
+        lines.append(address_line(r["address"]))
+    split = r.get("velocity_contribution_mps")
+    if split:
+        lines.append(
+            "speed sources      "
+            + "  ".join(f"{k} ({v[0]:.1f}, {v[1]:.1f}, {v[2]:.1f})" for k, v in split.items())
+            + " m/s"
+        )
+    if "generator_work_j" in r:
+        lines.append(
+            "generator work     " + "  ".join(f"{k} {w:.0f}" for k, w in r["generator_work_j"].items()) + " J"
+        )
+    if r.get("ball"):
+        lines += ball_lines(r["ball"])
+    if "rmse_deg" in r:
+        lines.append(
+            "RMSE to the golfer " + "  ".join(f"{k} {x:.2f}" for k, x in r["rmse_deg"].items()) + " deg"
+        )
+    if "checks" in r:
+        found = checks.format_checks(r["checks"])
+        lines += found if r["impact"] else found[:1]  # without an impact, only the count
+    if "fitness" in r:
+        unit = objectives.get(r.get("objective", "speed")).unit
+        fit = f"fitness {r['fitness']:.2f} {unit} (the report's swing{_with(r)})"
+        if r.get("penalties"):
+            fit += "; penalties " + ", ".join(f"{k} {x:.2f}" for k, x in r["penalties"].items())
+        lines.append(fit)
+    return "\n".join(lines)
+
+
+def format_result(result: dict) -> str:
+    """An optimisation's result: its best swing's report, and for a validation run the recovered
+    scales and the golfer fit's R^2."""
+    text = format_report(result["report"])
+    stopped = result.get("stopped", "generations")
+    if stopped != "generations":
+        why = (
+            "optimiser.plateau_generations, plateau_tolerance"
+            if stopped == "plateau"
+            else f"the strategy's test {stopped}"
+        )
+        text += (
+            f"\nconverged          stopped after generation {result['generations_run']} of {result['generations']} "
+            f"({why})"
+        )
+    if result.get("restarts"):
+        fired = ", ".join(f"{k} {n}" for k, n in result["restarts"].items() if n) or "none"
+        text += f"\nrestarts           {sum(result['restarts'].values())} ({fired})"
+    v = result.get("variables", {})
+    if "tm_scale" in v:
+        text += f"\nrecovered scales   Tm x{v['tm_scale']:.3f}, omega_max x{v['omega_scale']:.3f}"
+    if "golfer_fit_r2" in result:
+        r2 = result["golfer_fit_r2"]
+        text += "\ngolfer fit R^2     " + "  ".join(f"{k} {x:.4f}" for k, x in r2.items())
+    return text

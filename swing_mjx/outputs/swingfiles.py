@@ -1,0 +1,82 @@
+"""One swing's files: its trajectory (.npz, .csv with units, OpenSim .mot), the model (MJCF), the
+paper's figures 6-9, the strobe and the speed-source figure.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import jax.numpy as jnp
+import mujoco
+import numpy as np
+
+from .. import config
+from ..physics import outcomes, simulate
+from ..physics.ball import flight, impact
+from ..search import run
+from . import export, plots
+
+
+def skeleton_points(built, qpos: np.ndarray) -> np.ndarray:
+    m = built.mj
+    d = mujoco.MjData(m)
+    c = outcomes.consts_from(built)
+    pts = np.zeros((len(qpos), 9, 3))
+    for k, q in enumerate(qpos):
+        d.qpos[:] = q
+        mujoco.mj_kinematics(m, d)
+        pts[k] = outcomes.skeleton(d.xpos, d.xmat, c)
+    return pts
+
+
+def write_swing(
+    out: Path, prob: run.Problem, traj: tuple[np.ndarray, ...], rep: dict, name: str = ""
+) -> list[Path]:
+    """One swing's files: trajectory (.npz, .csv with units, OpenSim .mot), the model (MJCF),
+    figures 6-9, the strobe and the speed-source figure."""
+    out.mkdir(parents=True, exist_ok=True)
+    rows, qpos, _ = traj
+    t_imp = rep["impact_time_s"]
+    n = len(rows) if t_imp is None else int(np.searchsorted(rows[:, 0], t_imp)) + 1
+    n = min(n, int(np.argmin(np.isfinite(rows).all(axis=1))) or n)  # a diverged swing: up to it
+    built = prob.setup.built
+    pts = skeleton_points(built, qpos[:n])
+    np.savez_compressed(
+        out / f"{name}trajectory.npz",
+        columns=np.array(simulate.COLUMNS),
+        units=np.array(simulate.UNITS),
+        samples=rows,
+        qpos=qpos,
+        skeleton=pts,
+        ball=built.ball,
+        impact_time_s=np.nan if t_imp is None else t_imp,
+    )
+    export.trajectory_csv(out / f"{name}trajectory.csv", rows)
+    export.motion_file(out / f"{name}trajectory.mot", rows[:, 0], qpos)
+    (out / "model.xml").write_text(export.model_xml(prob.cfg))
+    return draw_swing(out, rows, pts, built.ball, rep, name, prob.cfg.ball)
+
+
+def draw_swing(
+    out: Path,
+    rows: np.ndarray,
+    pts: np.ndarray,
+    ball: np.ndarray,
+    rep: dict,
+    name: str = "",
+    bc: config.Ball | None = None,
+) -> list[Path]:
+    t_imp = rep["impact_time_s"]
+    paths = plots.swing_figures(rows, out, t_imp)
+    paths.append(plots.strobe(pts, rows[: len(pts), 0], ball, out))
+    paths.append(plots.speed_sources(rep, out))
+    if rep.get("ball") and bc is not None:  # objective `carry`: the ball's flight
+        b = rep["ball"]
+        lc = impact.Launch(jnp.asarray(b["launch_velocity_mps"]), jnp.asarray(b["launch_spin_rad_s"]))
+        paths.append(plots.ball_flight(np.asarray(flight.trajectory(lc, bc)), b, out))
+    return paths
+
+
+SWING_FILES = (
+    "config.toml, provenance.json, trajectory.npz/.csv/.mot, model.xml, fig6-9, strobe, speed_sources"
+)

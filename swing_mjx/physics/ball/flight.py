@@ -1,0 +1,104 @@
+"""The ball's flight: gravity, drag and Magnus lift on a spinning ball, integrated with RK4 in JAX.
+
+    m dv/dt = m g - 1/2 rho A C_D |v| v + 1/2 rho A C_L |v|^2 (omega x v)/|omega x v|
+    d(omega)/dt = -k |v| omega
+
+`A = pi r^2`. The coefficients follow Smits & Smith (1994) in the spin ratio `S = r |omega| / |v|`:
+`C_D = cd0 + cd_spin S` and `C_L = cl_spin S^cl_exp`. The spin decays at `k |v|` per second, their
+0.0004 per mph per s in SI. Their fits hold in the supercritical range (Reynolds number
+`|v| 2r / nu` above about 5e4), which a drive keeps from launch to landing; every flight reports its
+lowest Reynolds number, so that assumption is checked rather than assumed.
+
+The ball starts at the origin, on the ground (the tee's height is left out). RK4 runs for a fixed
+horizon at a fixed step (`ball.flight_dt`, `ball.flight_horizon`), so a population's flights are one
+`vmap`. The landing is where the height first crosses zero going down, between two steps
+(interpolated, as is the swing's impact). The results are carry (the horizontal distance to the
+landing point), lateral deviation (+y), apex, landing angle, flight time and the landing's
+horizontal speed. A ball that has not landed within the horizon reports no landing (`landed`
+false, carry at the horizon's end).
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from ... import config
+from .impact import Launch
+
+G = np.array([0.0, 0.0, -9.81])  # numpy: no JAX call at import (jax.distributed comes first)
+
+
+def derivative(y: jax.Array, bc: config.Ball) -> jax.Array:
+    """d/dt of the state y = (position, velocity, spin), 9 numbers."""
+    v, w = y[3:6], y[6:9]
+    sp = jnp.sqrt(v @ v) + 1e-9
+    wn = jnp.sqrt(w @ w)
+    s = bc.radius * wn / sp
+    q = 0.5 * bc.air_density * jnp.pi * bc.radius**2 / bc.mass
+    cd = bc.cd0 + bc.cd_spin * s
+    cl = bc.cl_spin * jnp.power(s + 1e-12, bc.cl_exp)
+    wxv = jnp.cross(w, v)
+    lift_dir = wxv / (jnp.sqrt(wxv @ wxv) + 1e-9)
+    a = G - q * cd * sp * v + q * cl * sp**2 * lift_dir
+    return jnp.concatenate([v, a, -bc.spin_decay * sp * w])
+
+
+def _rk4(y, dt, bc):
+    k1 = derivative(y, bc)
+    k2 = derivative(y + 0.5 * dt * k1, bc)
+    k3 = derivative(y + 0.5 * dt * k2, bc)
+    k4 = derivative(y + dt * k3, bc)
+    return y + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
+def _start(lc: Launch, bc: config.Ball) -> tuple[int, jax.Array]:
+    """The horizon's step count and the state at launch: at the origin, the launch's velocity and spin."""
+    return int(round(bc.flight_horizon / bc.flight_dt)), jnp.concatenate([jnp.zeros(3), lc.velocity, lc.spin])
+
+
+def trajectory(lc: Launch, bc: config.Ball) -> jax.Array:
+    """Every step's state (n + 1, 9) over the horizon (for figures; `fly` streams)."""
+    n, y0 = _start(lc, bc)
+
+    def step(y, _):
+        y1 = _rk4(y, bc.flight_dt, bc)
+        return y1, y1
+
+    _, ys = jax.lax.scan(step, y0, None, length=n)
+    return jnp.concatenate([y0[None], ys])
+
+
+def fly(lc: Launch, bc: config.Ball) -> dict[str, jax.Array]:
+    """The flight's outcomes (module docstring), streamed through the steps."""
+    n, y0 = _start(lc, bc)
+    re = lambda y: jnp.sqrt(y[3:6] @ y[3:6]) * 2 * bc.radius / bc.kinematic_viscosity  # noqa: E731
+    init = (y0, jnp.asarray(False), y0, jnp.asarray(0.0), jnp.asarray(0.0), re(y0))
+
+    def step(c, k):
+        y, landed, land, t_land, apex, re_min = c
+        y1 = _rk4(y, bc.flight_dt, bc)
+        down = (~landed) & (y[2] > 0.0) & (y1[2] <= 0.0) & (k > 0)
+        a = y[2] / jnp.where(y[2] - y1[2] > 0, y[2] - y1[2], 1.0)
+        here = y + a * (y1 - y)
+        land = jnp.where(down, here, land)
+        t_land = jnp.where(down, (k + a) * bc.flight_dt, t_land)
+        live = ~(landed | down)
+        apex = jnp.maximum(apex, jnp.where(live, y1[2], 0.0))
+        re_min = jnp.where(live, jnp.minimum(re_min, re(y1)), re_min)
+        return (y1, landed | down, land, t_land, apex, re_min), None
+
+    (y, landed, land, t_land, apex, re_min), _ = jax.lax.scan(step, init, jnp.arange(n))
+    end = jnp.where(landed, land, y)
+    vh = jnp.sqrt(end[3] ** 2 + end[4] ** 2)
+    return {
+        "landed": landed,
+        "carry_m": jnp.sqrt(end[0] ** 2 + end[1] ** 2),
+        "lateral_m": end[1],
+        "apex_m": apex,
+        "landing_angle_deg": jnp.rad2deg(jnp.arctan2(-end[5], vh)),
+        "flight_time_s": jnp.where(landed, t_land, bc.flight_horizon),
+        "landing_speed_mps": jnp.sqrt(end[3:6] @ end[3:6]),
+        "reynolds_min": re_min,
+    }

@@ -1,0 +1,81 @@
+"""The engine a search evaluates its populations on, by name (`optimiser.engine`).
+
+`mjx` (the default) is the package's own: one MJX model `vmap`ped over the population, sharded
+over the host's devices, the whole evaluation and the strategy's `tell` in one compiled function
+(run.make_steps). `native` steps the same population on MuJoCo's C engine, every member by one
+`mujoco.rollout` call over all cores, the muscle law in numpy between steps, and scores it with the
+same measures, summary and objective (native_search.py; the fitness agrees with MJX's to about
+0.002 m/s, float64 against float32: tests/test_native_search.py).
+
+Neither is in MacKenzie & Sprigings (2009), whose model was Autolev's equations; the choice is
+one of speed only. On this project's 2-core CPU (docs/performance.md) the C engine ran CMA-ES's
+64 members 1.3-1.6x faster than MJX, and `make run`'s GA at 512 members 1.08x slower (MJX
+compiles once, then steps a generation faster); on an accelerator MJX is the one that scales. The C engine runs in one process: a run over several processes
+(distributed.py) is MJX's.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import jax
+
+from .. import config
+from . import native_search, run
+
+
+@dataclass(frozen=True)
+class Engine:
+    name: str
+    describe: str
+    make_steps: Callable[[run.Problem], tuple[Callable, Callable]]  # first(key, base), step(key, st, base)
+    one_process: bool  # it cannot share a population across processes
+
+
+ENGINES = {
+    e.name: e
+    for e in (
+        Engine(
+            "mjx",
+            "MJX, vmapped over the population and sharded over the host's devices",
+            run.make_steps,
+            False,
+        ),
+        Engine(
+            "native",
+            "MuJoCo's C engine, the population by mujoco.rollout on all cores",
+            native_search.make_steps,
+            True,
+        ),
+    )
+}
+
+
+def get(name: str) -> Engine:
+    """The engine named `name`; a one-line ConfigError for an unknown one or for the C engine in a
+    run over several processes."""
+    if name not in ENGINES:
+        raise config.ConfigError(f"optimiser.engine: '{name}' is not one of {', '.join(ENGINES)}")
+    e = ENGINES[name]
+    if e.one_process and jax.process_count() > 1:
+        raise config.ConfigError(
+            f"optimiser.engine: '{name}' runs in one process; a run over {jax.process_count()} processes needs 'mjx'"
+        )
+    return e
+
+
+def check(name: str, command: str) -> Engine:
+    """`get`, and a one-line ConfigError where `command` cannot run on the engine: a sweep's
+    points share one MJX search (sweeps/search.py), whatever `optimiser.engine` says."""
+    e = get(name)
+    if command == "sweep" and name != "mjx":
+        raise config.ConfigError(
+            f"optimiser.engine: '{name}': a sweep's points share one MJX search; use 'mjx'"
+        )
+    return e
+
+
+def make_steps(prob: run.Problem) -> tuple[Callable, Callable]:
+    """The problem's step functions (run.make_steps's pair) on its config's engine."""
+    return get(prob.cfg.optimiser.engine).make_steps(prob)

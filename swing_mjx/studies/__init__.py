@@ -1,0 +1,1 @@
+"""Studies over many swings: sweeps of config keys, and the benchmarks."""

@@ -1,0 +1,162 @@
+"""`swing-mjx bench --solve`: the time to the answer, side by side.
+
+What a user waits for is the optimum, not steps per second. Three searches of the config's
+objective from the same seed, each timed from its start (compiles included) generation by
+generation:
+
+* `fast`: this project's pipeline, the config as it is (its `optimiser.engine`, MJX by default;
+  `sim.dt`, the plateau rule);
+* `paper_native`: the paper's GA on MuJoCo's C engine at the settings a user following the paper
+  would run (`PAPER`: the GA, Euler at 0.2 ms, every generation of the default budget of 512 x 100
+  whatever `fast` uses; native_search.py);
+* `same_native`: `fast`'s strategy and step on the C engine, so the engine's own share shows.
+
+The searches' own fitness is not comparable across steps, so the best member of every generation
+is re-simulated as the reports are (`sim.report_integrator` at `sim.report_dt`, C engine). The
+best-known optimum is the best of those (or `best_known`); a search has answered at the first
+generation whose re-simulated best is within `tol` (0.1 m/s) of it. `ratio_time_to_solution` =
+paper_native's time over fast's, `ratio_same_strategy` = same_native's over fast's; None where a
+search never answered (the searches can settle on different optima). Where fast answered and the
+paper's GA never did within its whole budget, `ratio_time_to_solution_at_least` is the GA's wall
+time over fast's time: a lower bound.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from .. import config
+from ..search import engines, native_search, run
+
+PAPER = {
+    "sim": {"dt": 0.0002, "integrator": "euler"},
+    "optimiser": {"plateau_generations": 0, "strategy": "ga"},
+}
+PAPER_BUDGET = (config.Optimiser().population, config.Optimiser().generations)  # 512 x 100
+
+
+def paper_config(cfg: config.Config, budget: tuple[int, int] = PAPER_BUDGET) -> config.Config:
+    """The paper's search of `cfg`'s problem: the GA at `budget` (population, generations)."""
+    opt = {**PAPER["optimiser"], "population": budget[0], "generations": budget[1]}
+    return config.merge(cfg, {**PAPER, "optimiser": opt})
+
+
+def _recording(step_fns: tuple, seen: list) -> tuple[Callable, Callable]:
+    """The step functions, keeping each generation's best member (the history's rows)."""
+    first, step = step_fns
+
+    def f(key, base):
+        out = first(key, base)
+        seen.append(np.asarray(out[0].best_x))
+        return out
+
+    def s(key, st, base):
+        out = step(key, st, base)
+        seen.append(np.asarray(out[0].best_x))
+        return out
+
+    return f, s
+
+
+def search(cfg: config.Config, engine: str, log: Callable[[str], None]) -> dict:
+    """One search, timed from its start; each generation's best and the seconds to it."""
+    t0 = time.time()
+    prob = run.make_problem(cfg)
+    fns = engines.get(engine).make_steps(prob)
+    seen: list = []
+    res = run.optimise(prob, step_fns=_recording(fns, seen), log=lambda _s: None)
+    hist = res["history"]  # its elapsed column counts from optimise's start (compiles included)
+    build = time.time() - t0 - hist[-1, -1]  # making the problem before it
+    log(f"  {engine}: {len(hist)} generations in {time.time() - t0:.1f} s, search best {res['best_f']:.3f}")
+    return {
+        "engine": engine,
+        "best_x": np.stack(seen),
+        "elapsed_s": hist[:, -1] + build,
+        "search_best": hist[:, 1],
+    }
+
+
+def resimulated(cfg: config.Config, xs: np.ndarray) -> np.ndarray:
+    """The report's fitness (its integrator and step, C engine) of members `xs` (K, n)."""
+    sim = cfg.sim
+    rep = config.merge(cfg, {"sim": {"integrator": sim.report_integrator, "dt": sim.report_dt}})
+    uniq, inv = np.unique(xs, axis=0, return_inverse=True)
+    f = native_search.evaluate(run.make_problem(rep), uniq)[0]
+    return f[np.asarray(inv).ravel()]
+
+
+def answered(r: dict, target: float, tol: float) -> float | None:
+    hit = np.nonzero(r["answer"] >= target - tol)[0]
+    return float(r["elapsed_s"][hit[0]]) if len(hit) else None
+
+
+def solve(
+    cfg: config.Config,
+    quick: bool,
+    log: Callable[[str], None],
+    tol: float = 0.1,
+    best_known=None,
+    paper_budget: tuple[int, int] = PAPER_BUDGET,
+) -> dict:
+    if quick:
+        cfg = config.merge(cfg, {"optimiser": {"population": 64, "generations": 15}})
+        paper_budget = (64, 15)
+    runs = {
+        "fast": (cfg, cfg.optimiser.engine),
+        "paper_native": (paper_config(cfg, paper_budget), "native"),
+        "same_native": (cfg, "native"),
+    }
+    out = {}
+    for name, (c, engine) in runs.items():
+        log(f"{name}: {c.optimiser.strategy}, {c.sim.integrator} {1000 * c.sim.dt:g} ms, {engine} ...")
+        out[name] = search(c, engine, log)
+    # every search's bests re-simulated in one batch (one model, one compile)
+    answers = resimulated(cfg, np.concatenate([r["best_x"] for r in out.values()]))
+    ends = np.cumsum([len(r["best_x"]) for r in out.values()])[:-1]
+    for r, a in zip(out.values(), np.split(answers, ends)):
+        r["answer"] = a
+    target = best_known if best_known is not None else max(float(r["answer"].max()) for r in out.values())
+    res = {
+        "best_known": target,
+        "tol": tol,
+        "population": cfg.optimiser.population,
+        "strategy": cfg.optimiser.strategy,
+        "paper_budget": list(paper_budget),
+        "seed": cfg.optimiser.seed,
+    }
+    for name, r in out.items():
+        res[name] = {
+            "engine": r["engine"],
+            "generations": len(r["answer"]),
+            "wall_s": float(r["elapsed_s"][-1]),
+            "answer": float(r["answer"][-1]),
+            "seconds_to_answer": answered(r, target, tol),
+        }
+    t = {k: res[k]["seconds_to_answer"] for k in runs}
+    res["ratio_time_to_solution"] = t["paper_native"] / t["fast"] if t["fast"] and t["paper_native"] else None
+    res["ratio_same_strategy"] = t["same_native"] / t["fast"] if t["fast"] and t["same_native"] else None
+    # the paper's GA never answered within its whole budget: its time to the answer is at least its
+    # wall time, so the ratio is at least that over fast's
+    never = t["fast"] and t["paper_native"] is None
+    res["ratio_time_to_solution_at_least"] = res["paper_native"]["wall_s"] / t["fast"] if never else None
+    return res
+
+
+def format_solve(res: dict) -> str:
+    lines = [
+        f"time to within {res['tol']} m/s of the best known ({res['best_known']:.3f}, report's re-simulation)"
+    ]
+    lines.append(f"{'search':>14} {'engine':>7} {'gens':>5} {'wall s':>8} {'answer':>8} {'s to answer':>12}")
+    for k in ("fast", "paper_native", "same_native"):
+        r = res[k]
+        s = "never" if r["seconds_to_answer"] is None else f"{r['seconds_to_answer']:.1f}"
+        lines.append(
+            f"{k:>14} {r['engine']:>7} {r['generations']:>5} {r['wall_s']:>8.1f} {r['answer']:>8.3f} {s:>12}"
+        )
+    for k in ("ratio_time_to_solution", "ratio_time_to_solution_at_least", "ratio_same_strategy"):
+        v = res[k]
+        lines.append(f"{k}: {'-' if v is None else f'{v:.2f}'}")
+    return "\n".join(lines)

@@ -1,0 +1,126 @@
+"""The flex sweep's extra: one fixed swing with every shaft, beside each flex's own optimum.
+
+A sweep whose only axis is `shaft.flex` (`sweep.flexes`, the default sweep) also simulates the R
+shaft's optimum (else the config's timing) with every flexible shaft: the shaft's own effect on one
+swing, with the golfer's timing held. The shafts are traced `Params`, so that is a single `vmap`.
+Its rows are in the old sweep's columns (`COLS`): the optimised flexes, then the fixed swing.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+from pathlib import Path
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from ... import config
+from ...outputs import plots, report
+from ...physics import shaft, simulate
+from ...search import run
+
+
+def flex_params(cfg: config.Config, flex: str, base: simulate.Params) -> tuple[simulate.Params, float, float]:
+    """Params for one flex, its requested cpm and the model's calibrated first-mode cpm."""
+    sh = dataclasses.replace(cfg.shaft, flex=flex)
+    k, d, f = shaft.calibrate(sh, cfg.segments)
+    return (
+        dataclasses.replace(base, stiffness=jnp.asarray(k), damping=jnp.asarray(d)),
+        shaft.target_cpm(sh),
+        f,
+    )
+
+
+COLS = (
+    "flex",
+    "cpm",
+    "model_cpm",
+    "k_butt",
+    "k_mid",
+    "k_tip",
+    "run",
+    "status",
+    "fitness",
+    "gx",
+    "gy",
+    "gz",
+    "speed",
+    "impact_time_s",
+    "toe_at_impact_cm",
+    "lead_at_impact_cm",
+    "toe_max_cm",
+    "lag_max_cm",
+    "face_deg",
+    "loft_deg",
+)
+
+
+def row(flex, cpm, fcpm, k, kind, fit, rep) -> list:
+    d = rep["shaft_deflection_cm"]
+    v = rep["clubhead_velocity_mps"] if rep["impact"] else [np.nan] * 3
+    return [
+        flex,
+        cpm,
+        fcpm,
+        *([k[0], k[2], k[4]] if k is not None else [np.nan] * 3),
+        kind,
+        rep["status"],
+        fit,
+        *v,
+        rep["clubhead_speed_mps"],
+        rep["impact_time_s"],
+        d["toe_at_impact"],
+        d["lead_at_impact"],
+        d["toe_max"],
+        d["lead_lag_min"],
+        rep["face_angle_deg"],
+        rep["dynamic_loft_deg"],
+    ]
+
+
+def fixed_swing(prob: run.Problem, params: dict, x_fixed: np.ndarray) -> tuple[list, dict]:
+    """One swing with every flexible shaft: a single vmap over the stacked shaft parameters."""
+    flexes = list(params)
+    stacked = jax.tree_util.tree_map(lambda *a: jnp.stack(a), *[params[f][0] for f in flexes])
+    timing, _ = run.member(prob, jnp.asarray(x_fixed), prob.default_params)  # the speed genes: timing only
+    batch = jax.jit(jax.vmap(simulate.summary, in_axes=(None, None, 0, None)), static_argnums=0)
+    summ = batch(prob.setup, timing, stacked, prob.ref)
+    rows, curves = [], {}
+    for i, f in enumerate(flexes):
+        _, cpm, fcpm = params[f]
+        ball = np.asarray(simulate.ball_of(prob.setup, params[f][0]))
+        rep = report.swing_report(
+            jax.tree_util.tree_map(lambda a, i=i: a[i], summ),
+            ball=ball,
+            miss_tolerance=prob.cfg.penalty.miss_tolerance,
+        )
+        rows.append(row(f, cpm, fcpm, np.asarray(params[f][0].stiffness), "fixed", np.nan, rep))
+        t_i, p_i = run.member(prob, jnp.asarray(x_fixed), params[f][0])
+        tr, _, _ = run.trajectory_jit(prob.setup, t_i, p_i)
+        curves[f] = (np.asarray(tr), rep["impact_time_s"])
+    return rows, curves
+
+
+def format_table(table: list) -> str:
+    """The sweep's rows as a fixed-width table with a header (what `sweep` prints on stdout)."""
+
+    def cell(x) -> str:
+        if x is None or (isinstance(x, float) and not np.isfinite(x)):
+            return "-"
+        return f"{x:.4g}" if isinstance(x, float) else str(x)
+
+    cells = [list(COLS)] + [[cell(x) for x in r] for r in table]
+    widths = [max(len(r[i]) for r in cells) for i in range(len(COLS))]
+    return "\n".join("  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in cells)
+
+
+def write(out: Path, table: list, curves: dict) -> list[Path]:
+    """The fixed swing's table (`sweep_fixed.csv`) and figures, beside the optimised rows."""
+    with open(out / "sweep_fixed.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(COLS)
+        for r in table:
+            w.writerow([f"{x:.5g}" if isinstance(x, float) else x for x in r])
+    return plots.sweep_figures(table, COLS, curves, out)

@@ -1,0 +1,240 @@
+"""A sweep from start to end: its points, one compiled search per group, a report per point, and
+the table.
+
+Each group of points (points.py) is searched at once (search.py). Then each point's optimum is
+re-simulated on MuJoCo's C engine with the point's own config, at the report's accuracy, with the
+paper's checks (`analysis.analyse`), exactly as `optimise` reports a run. The search's fitness
+stands beside the C engine's fitness at the search's own step (`report.search`), so a point whose
+traced settings did not reach the search would show.
+
+The run directory follows `optimise`'s rules (rundir.py). Its contents:
+- `config.toml`: the whole sweep, `--grid` included, rerunnable;
+- `provenance.json`;
+- `points/NNN.json`: each point's keys, optimum and report, written as soon as the point is done;
+- `points/NNN.toml`: the point's own config, for `swing-mjx optimise`;
+- `points/groupK.npz`: the group's search, checkpointed;
+- `sweep.csv`, `sweep_heatmap.png` or `sweep_lines.png`, and `index.html`.
+
+`--resume` keeps every point whose result is on disk and continues a group's search from its
+checkpoint, so a killed sweep redoes no finished point.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from ... import config, distributed, rundir
+from ...measures import analysis
+from ...outputs import pages
+from ...physics import model
+from ...search import run
+from . import flexes, points, search, table
+
+
+class SweepError(rundir.RunDirError):
+    """A sweep directory that does not belong to this sweep; the message is one line."""
+
+
+def merged_grid(own: tuple[str, ...], extra: list[str]) -> tuple[str, ...]:
+    """The config's grid axes with `--grid`'s replacing those of the same key."""
+    keys = {points.parse_axis(a, "--grid")[0] for a in extra}
+    return tuple(a for a in own if points.parse_axis(a)[0] not in keys) + tuple(extra)
+
+
+def prepare(cfg: config.Config, quick: bool, grid: list[str] | None = None) -> config.Config:
+    """The sweep's config as it runs: its generations and population (`--quick`: 5 x 64) and the
+    command line's grid, so that the saved config reruns the same sweep."""
+    sw = cfg.sweep
+    gens, pop = (5, 64) if quick else (sw.generations, sw.population)
+    upd: dict = {"optimiser": {"generations": gens, "population": pop}}
+    if grid:
+        upd["sweep"] = {"grid": list(merged_grid(sw.grid, grid))}
+    return config.merge(cfg, upd)
+
+
+def point_configs(cfg: config.Config) -> tuple[list[dict], list[config.Config]]:
+    """Every point of the (prepared) sweep and its checked config; raises config.ConfigError with
+    one line for a bad axis, point, key or value (the CLI calls it before any compile)."""
+    plist = points.expand(cfg.sweep)
+    return plist, [points.point_config(cfg, p) for p in plist]
+
+
+def _point_path(out: Path, i: int, ext: str) -> Path:
+    return out / "points" / f"{i:03d}.{ext}"
+
+
+def _finished(out: Path | None, i: int, label: str) -> dict | None:
+    """A point's saved result, where it is on disk and is this point's."""
+    if out is None or not _point_path(out, i, "json").is_file():
+        return None
+    try:
+        res = json.loads(_point_path(out, i, "json").read_text())
+    except ValueError:
+        return None  # a torn write: redo the point
+    if res.get("label") != label:
+        raise SweepError(f"'{_point_path(out, i, 'json')}': holds point '{res.get('label')}', not '{label}'")
+    return res
+
+
+def check_resumable(out: Path, cfg: config.Config) -> None:
+    """`--resume`: the directory's saved sweep is this (prepared) one, but for the keys a resumed
+    run may change (run.RESUMABLE_KEYS)."""
+    saved = out / "config.toml"
+    if saved.is_file():
+        differ = [k for k in config.diff(config.load(saved), cfg) if k not in run.RESUMABLE_KEYS]
+        if differ:
+            raise SweepError(f"--resume: '{saved}' is another sweep ({', '.join(differ[:3])} differ)")
+
+
+def _search(k: int, g: points.Group, cfgs: list, labels: list, out: Path | None, log) -> dict:
+    prob = run.make_problem(g.cfg)
+    bases = points.stack(
+        [points.params_of(cfgs[i], model.build(cfgs[i]), g.geometry_traced) for i in g.members]
+    )
+    ckpt = None if out is None else out / "points" / f"group{k}.npz"
+    log(
+        f"group {k}: {len(g.members)} points x {g.cfg.optimiser.population} members, "
+        f"{g.cfg.optimiser.generations} generations ({g.cfg.optimiser.strategy}); compiling its search ..."
+    )
+    return search.optimise_group(prob, bases, [labels[i] for i in g.members], ckpt, log)
+
+
+def _report(i: int, k: int, point: dict, cfg: config.Config, res: dict, j: int, log) -> dict:
+    """Point `i`'s result: its optimum (member `j` of its group's search) re-simulated on the C engine."""
+    prob = run.make_problem(cfg)
+    rep, _ = analysis.analyse(prob, res["best_x"][j], log=log)
+    return {
+        "point": i,
+        "label": points.label(point),
+        "keys": point,
+        "group": k,
+        "status": rep["status"],
+        "fitness": float(res["best_f"][j]),
+        "generations_run": int(res["generations_run"]),
+        "stopped": res["stopped"],
+        "variables": dict(zip(prob.names, map(float, res["best_x"][j]))),
+        "report": rep,
+    }
+
+
+def _save_point(out: Path, i: int, result: dict, cfg: config.Config) -> None:
+    _point_path(out, i, "toml").write_text(config.to_toml(cfg))
+    run.save_json(_point_path(out, i, "json"), result)
+
+
+def _point_line(i: int, label: str, r: dict) -> str:
+    rep = r["report"]
+    gx = rep["clubhead_velocity_mps"][0] if rep.get("impact") else None
+    gx_s = "no impact" if gx is None else f"Gx {gx:.2f} m/s"
+    report_fitness = rep.get("fitness")
+    by_report = "" if report_fitness is None else f", the report's fitness {report_fitness:.3f}"
+    return (
+        f"  point {i} ({label}): {gx_s}, the search's fitness {r['fitness']:.3f}{by_report}, "
+        f"checks {rep.get('checks_passed', '-')}"
+    )
+
+
+def _run_groups(plist, cfgs, grps, out, writer, log) -> tuple[dict[int, dict], int]:
+    labels = [points.label(p) for p in plist]
+    results: dict[int, dict] = {}
+    compiles = 0
+    for k, g in enumerate(grps):
+        for i in g.members:
+            if (r := _finished(out, i, labels[i])) is not None:
+                results[i] = r
+        todo = [i for i in g.members if i not in results]
+        if not todo:
+            log(f"group {k}: all {len(g.members)} points done already")
+            continue
+        res = _search(k, g, cfgs, labels, out, log)
+        compiles += res["compiles"]
+        if not writer:
+            continue
+        for j, i in enumerate(g.members):
+            if i in todo:
+                results[i] = _report(i, k, plist[i], cfgs[i], res, j, log)
+                if out is not None:
+                    _save_point(out, i, results[i], cfgs[i])
+                log(_point_line(i, labels[i], results[i]))
+    return results, compiles
+
+
+def run_sweep(
+    cfg: config.Config,
+    out: Path | None,
+    quick: bool,
+    log: Callable[[str], None] = print,
+    grid: list[str] | None = None,
+    resume: bool = False,
+) -> int:
+    cfg = prepare(cfg, quick, grid)
+    plist, cfgs = point_configs(cfg)
+    grps = points.groups(cfgs, cfg)
+    writer = distributed.writer()  # every process searches, process 0 reports and writes
+    if not writer:
+        log, out = (lambda s: None), None
+    log(
+        f"sweep: {len(plist)} points in {len(grps)} group(s) of traced settings, one compiled search each "
+        f"({', '.join(str(len(g.members)) for g in grps)} points)"
+    )
+    if out is not None:
+        (out / "points").mkdir(parents=True, exist_ok=True)
+        if resume:
+            check_resumable(out, cfg)
+        (out / "config.toml").write_text(config.to_toml(cfg))
+    try:
+        results, compiles = _run_groups(plist, cfgs, grps, out, writer, log)
+    except run.Interrupted as e:
+        log(
+            f"swing-mjx: stopped by {e.signame} after generation {e.gen}, checkpoint in {e.checkpoint}: "
+            "continue with the same command and --resume"
+        )
+        return run.EXIT_INTERRUPTED
+    if not writer:
+        return 0
+    log(f"compiles: {compiles} search evaluation(s) compiled for {len(grps)} group(s)")
+    group_of = {i: k for k, g in enumerate(grps) for i in g.members}
+    rows = [table.row(i, group_of[i], plist[i], results[i]) for i in range(len(plist))]
+    keys = list(dict.fromkeys(k for p in plist for k in p))
+    print(table.format_table(rows, keys), flush=True)  # the results on stdout, progress on stderr
+    if out is not None:
+        _write(out, cfg, rows, keys, plist, cfgs, results, log)
+    return 0
+
+
+def _write(out, cfg, rows, keys, plist, cfgs, results, log) -> None:
+    table.write_csv(out / "sweep.csv", rows)
+    axes, sets = points.axes_and_sets(cfg.sweep)
+    figs = table.figures(rows, axes, sets, out)
+    if list(axes) == ["shaft.flex"] and sets == [{}]:
+        figs += _flex_extras(out, cfg, plist, cfgs, results)
+    pages.sweep_page(out, rows, keys, figs)
+    names = ", ".join(p.name for p in figs)
+    log(
+        f"results in {out}/: sweep.csv, {names}, index.html, points/ (a result and a config per point), config.toml"
+    )
+
+
+def _flex_extras(out: Path, cfg: config.Config, plist, cfgs, results) -> list[Path]:
+    """The flex sweep's fixed swing (flexes.py) beside each flex's optimum."""
+    flexible = [i for i, c in enumerate(cfgs) if not points.rigid(c)]
+    if not flexible:
+        return []
+    prob = run.make_problem(cfgs[flexible[0]])
+    params = {
+        cfgs[i].shaft.flex: flexes.flex_params(cfg, cfgs[i].shaft.flex, prob.default_params) for i in flexible
+    }
+    opt_rows = []
+    for i, c in enumerate(cfgs):
+        r = results[i]
+        p = params.get(c.shaft.flex)
+        cpm, fcpm, k = (np.inf, np.inf, None) if p is None else (p[1], p[2], np.asarray(p[0].stiffness))
+        opt_rows.append(flexes.row(c.shaft.flex, cpm, fcpm, k, "optimised", r["fitness"], r["report"]))
+    r_opt = next((results[i] for i in flexible if cfgs[i].shaft.flex == "R"), None)
+    x = np.asarray(list(r_opt["variables"].values())) if r_opt is not None else analysis.config_member(prob)
+    fixed_rows, curves = flexes.fixed_swing(prob, params, x)
+    return flexes.write(out, opt_rows + fixed_rows, curves)
