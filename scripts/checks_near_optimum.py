@@ -37,16 +37,17 @@ from pathlib import Path
 import numpy as np
 
 with contextlib.redirect_stdout(sys.stderr):
-    from swing_mjx import cli
+    from swing_mjx import runtime
 
-    cli.host_devices()
+    runtime.host_devices()
     import jax
     import jax.numpy as jnp
 
     from swing_mjx import config
-    from swing_mjx.measures import analysis, checks, contributions
+    from swing_mjx.measures import checks, contributions
+    from swing_mjx.outputs import analysis
     from swing_mjx.physics import controls, model
-    from swing_mjx.search import cmaes, run
+    from swing_mjx.search import cmaes, problem
 
 STEP = "rk4:0.001"  # the members' integrator and step (--step)
 _W: dict = {}
@@ -56,7 +57,7 @@ def _setup(path: str, sets: list[str] | None = None, step: str = STEP) -> None:
     """Each worker's problem and its model at `step` ("integrator:dt", built once a process), with
     `--set` overrides."""
     cfg = config.load(path, sets)
-    prob = run.make_problem(cfg)
+    prob = problem.make_problem(cfg)
     integrator, dt = step.split(":")
     rcfg = config.merge(cfg, {"sim": {"integrator": integrator, "dt": float(dt)}})
     _W.update(prob=prob, rcfg=rcfg, rb=model.build(rcfg))
@@ -86,7 +87,7 @@ def objective(f: float, score: float, target: float, weight: float, speed: bool)
     return f - weight * score if speed else -(score + weight * max(target - f, 0.0))
 
 
-def start(prob: run.Problem, x0: np.ndarray, sigma: float, pop: int) -> tuple:
+def start(prob: problem.Problem, x0: np.ndarray, sigma: float, pop: int) -> tuple:
     """A CMA-ES state centred on `x0` with step `sigma` (a fraction of each gene's range)."""
     p = cmaes.params(prob.lo, prob.hi, sigma, pop)
     st = cmaes.init(jax.random.PRNGKey(0), p, pop)

@@ -1,5 +1,5 @@
 """Side-by-side: a speed run's best swing against the paper's reported figures (sec. 3 and figs. 6-9),
-then every target of the geometry search (swing_mjx/measures/readings.py) with its measured value.
+then every target of the geometry search (swing_mjx/studies/readings.py) with its measured value.
 
 Usage: python scripts/compare_paper.py runs/paper/best.json [RIGID_BEST.json]
        (prints Markdown tables; the second file, a run with shaft.flex = "rigid", adds its Gx)
@@ -12,7 +12,7 @@ import math
 import sys
 
 with contextlib.redirect_stdout(sys.stderr):
-    from swing_mjx.measures import readings
+    from swing_mjx.studies import readings
 
 PAPER = [  # (label, paper value, how to read ours from best.json)
     ("Gx clubhead speed at impact (m/s)", "41.9", lambda r: r["clubhead_velocity_mps"][0]),

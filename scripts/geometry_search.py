@@ -25,9 +25,9 @@ import numpy as np
 
 with contextlib.redirect_stdout(sys.stderr):
     from swing_mjx import config
-    from swing_mjx.measures import readings
     from swing_mjx.physics import geometry
-    from swing_mjx.search import run
+    from swing_mjx.search import problem
+    from swing_mjx.studies import readings
 
 # The whole range each open choice can take that a golfer's top of backswing allows (deg, m).
 # Sz azimuths outside 90-300 deg put the arm's lowest point behind the golfer at the address; the
@@ -130,7 +130,7 @@ def main() -> int:
             continue
         ok.append((row, c, b))
     print(f"{len(ok)} readings built, {len(bad)} unusable", file=sys.stderr)
-    prob = run.make_problem(ok[0][1])
+    prob = problem.make_problem(ok[0][1])
     geo = readings.stack([readings.simulate.GeometryParams.from_built(b) for _, _, b in ok])
     t0 = time.time()
     best_x, _ = readings.optimise_readings(

@@ -18,7 +18,7 @@ import numpy as np
 from swing_mjx import config
 from swing_mjx.measures import kinematics
 from swing_mjx.physics import controls, simulate
-from swing_mjx.search import run
+from swing_mjx.search import problem
 
 TRUTH = "configs/golfer_example_truth.toml"  # the true controls (near the default's speed optimum)
 NOISE_DEG = 0.5
@@ -27,13 +27,13 @@ FPS = 500
 
 def main(out: str = "configs/golfer_example.csv") -> None:
     cfg = config.load(TRUTH)
-    prob = run.make_problem(config.merge(cfg, {"optimiser": {"objective": "speed"}}))
+    prob = problem.make_problem(config.merge(cfg, {"optimiser": {"objective": "speed"}}))
     timing, scales = controls.split(controls.from_config(controls.ScaledTiming, cfg.timing))
     p = dataclasses.replace(prob.default_params, **{k: jnp.asarray(v) for k, v in scales.items()})
-    s = run.summary_jit(prob.setup, timing, p, simulate.Ref.none())
+    s = problem.summary_jit(prob.setup, timing, p, simulate.Ref.none())
     assert bool(s.impact), "the true controls must reach impact"
     t_imp = float(s.at_impact[simulate.COL["t"]])
-    rows, _, _ = run.trajectory_jit(prob.setup, timing, p)
+    rows, _, _ = problem.trajectory_jit(prob.setup, timing, p)
     rows = np.asarray(rows)
     c = simulate.COL
     every = int(round(1.0 / FPS / prob.setup.dt))

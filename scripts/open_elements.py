@@ -21,7 +21,7 @@ import sys
 import time
 from pathlib import Path
 
-from swing_mjx.measures import readings
+from swing_mjx.studies import readings
 
 ROUND7_BEST = [  # docs/readings/round7_hinge0.csv, its best-scoring reading (57.2)
     "geometry.wrist_axis_pose='address'",

@@ -18,7 +18,7 @@ import sys
 from pathlib import Path
 
 with contextlib.redirect_stdout(sys.stderr):
-    from swing_mjx.measures import readings
+    from swing_mjx.studies import readings
 
 CHOICES = (
     ("shoulder_axis_tilt_deg", "Sz tilt"),

@@ -25,11 +25,11 @@ import time
 import numpy as np
 
 with contextlib.redirect_stdout(sys.stderr):
-    from swing_mjx import cli
+    from swing_mjx import runtime
 
-    cli.host_devices()  # one XLA device per core, as `swing-mjx optimise` runs (before jax starts)
+    runtime.host_devices()  # one XLA device per core, as `swing-mjx optimise` runs (before jax starts)
     from swing_mjx import config
-    from swing_mjx.search import polish, run
+    from swing_mjx.search import polish, problem, run
 
 
 def race(cfg_path: str, sets: list[str], entry: str, seeds: list[int]) -> list[dict]:
@@ -40,7 +40,7 @@ def race(cfg_path: str, sets: list[str], entry: str, seeds: list[int]) -> list[d
         f"optimiser.generations={int(gens)}",
         "optimiser.plateau_generations=0",
     ]
-    prob = run.make_problem(config.load(cfg_path, base))
+    prob = problem.make_problem(config.load(cfg_path, base))
     t0 = time.time()
     steps = run.make_steps(prob)
     rows = []

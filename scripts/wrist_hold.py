@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from swing_mjx import cli, config
+from swing_mjx import config, runtime
 from swing_mjx.studies.sweeps import points
 
 PAPER = "0,0.07,0.17,0.16,0.4,0.4,0.4,0"
@@ -144,7 +144,7 @@ def one(job: tuple) -> dict:
 
 def main() -> None:
     a = parse_args()
-    cli.host_devices()
+    runtime.host_devices()
     keys, vals = readings(a.axes)
     jobs = [(keys, v, a.set, a.genes, a.integrator, a.dt, a.until, a.horizon) for v in vals]
     out = Path(a.out)

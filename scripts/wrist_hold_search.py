@@ -25,10 +25,10 @@ from pathlib import Path
 import numpy as np
 
 with contextlib.redirect_stdout(sys.stderr):
-    from swing_mjx import cli, config
-    from swing_mjx.measures import readings
+    from swing_mjx import config, runtime
     from swing_mjx.physics import geometry, model
-    from swing_mjx.search import run
+    from swing_mjx.search import problem
+    from swing_mjx.studies import readings
 
 
 def candidates(path: str, min_wrist: float, only: list[str], at_least: list[str], any_: bool) -> list[dict]:
@@ -69,7 +69,7 @@ def main() -> int:
     )
     ap.add_argument("--out", default="wrist_hold_search.csv")
     a = ap.parse_args()
-    cli.host_devices()
+    runtime.host_devices()
     cfg = config.load("configs/paper.toml", overrides=a.set)
     ok = []
     for ch in candidates(a.csv, a.min_wrist, a.only, a.at_least, a.any):
@@ -90,7 +90,7 @@ def main() -> int:
         print(f"no reading of {a.csv} that holds the wrist at {a.min_wrist} deg meets the filters and builds")
         return 2
     print(f"{len(ok)} readings", file=sys.stderr)
-    prob = run.make_problem(ok[0][1])
+    prob = problem.make_problem(ok[0][1])
     geo = readings.stack([readings.simulate.GeometryParams.from_built(b) for _, _, b in ok])
     t0 = time.time()
     best_x, _ = readings.optimise_readings(

@@ -21,16 +21,16 @@ import json
 import mujoco
 import numpy as np
 
-from swing_mjx import cli, config
-from swing_mjx.measures import analysis
+from swing_mjx import config, runtime
 from swing_mjx.names import PAPER_OFFSET
+from swing_mjx.outputs import analysis
 from swing_mjx.physics import controls, native
-from swing_mjx.search import run
+from swing_mjx.search import problem
 
 COLS = ("t (s)", "Q_Wrist (deg)", "dQ_Wrist (rad/s)", "M_Wrist", "arm chain", "shaft", "velocity", "gravity")
 
 
-def split(prob: run.Problem, x: np.ndarray, every: int) -> np.ndarray:
+def split(prob: problem.Problem, x: np.ndarray, every: int) -> np.ndarray:
     cfg = prob.cfg
     c = controls.unravel(prob.objective.controls, x)
     _, qpos, qvel = native.trajectory(prob.setup.built, cfg, c, prob.setup.n_steps)
@@ -62,10 +62,10 @@ def main() -> None:
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--every", type=int, default=50)
     a = ap.parse_args()
-    cli.host_devices()
+    runtime.host_devices()
     cfg = config.load("configs/paper.toml", a.set)
     sim = cfg.sim  # the swing as its report re-simulates it
-    prob = run.make_problem(
+    prob = problem.make_problem(
         config.merge(cfg, {"sim": {"integrator": sim.report_integrator, "dt": sim.report_dt}})
     )
     if a.best == "-":

@@ -10,47 +10,16 @@ carries one strict JSON object and nothing else; progress goes to stderr.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
+
+from . import runtime
 
 DESCRIPTION = (
     "The golf downswing of MacKenzie & Sprigings (2009) as a batched MuJoCo MJX optimiser: simulate "
     "a swing, optimise its torque timing, fit a golfer, sweep any config key, and read finished runs. "
     "Each command's --help gives its options; docs/guide.md has them by example."
 )
-
-
-def host_devices() -> None:
-    """One XLA host device per core, so a population can be sharded over all of them (before jax)."""
-    flags = os.environ.get("XLA_FLAGS", "")
-    if "xla_force_host_platform_device_count" not in flags:
-        n = os.cpu_count() or 1
-        os.environ["XLA_FLAGS"] = f"{flags} --xla_force_host_platform_device_count={n}".strip()
-
-
-def _compilation_cache() -> str | None:
-    """XLA's compiled programs kept between commands, so a second `simulate` or `optimise` of the same
-    shapes skips the compile: `$SWING_MJX_CACHE` (a folder; `off` or `0`: none), else
-    `$XDG_CACHE_HOME/swing_mjx/jax` (`~/.cache/swing_mjx/jax`). JAX's own
-    `JAX_COMPILATION_CACHE_DIR`, where set, wins. The folder it uses, or None."""
-    import jax
-
-    choice = os.environ.get("SWING_MJX_CACHE", "")
-    if choice.lower() in ("off", "0", "no", "false"):
-        return None
-    path = os.environ.get("JAX_COMPILATION_CACHE_DIR") or choice
-    if not path:
-        base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-        path = os.path.join(base, "swing_mjx", "jax")
-    try:
-        os.makedirs(path, exist_ok=True)
-    except OSError:
-        return None  # an unwritable cache folder costs a compile, never the command
-    jax.config.update("jax_compilation_cache_dir", path)
-    if "JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS" not in os.environ:
-        jax.config.update("jax_persistent_cache_min_compile_time_secs", 1.0)
-    return path
 
 
 def _log(s: str) -> None:
@@ -227,10 +196,10 @@ def _check_search(cfg, args: argparse.Namespace) -> None:
     golfer's file, a sweep's grid, memory, a step that does not diverge, and the population's split."""
     import jax
 
-    from . import config
+    from . import config, runtime
     from .measures import kinematics, objectives
     from .physics import native
-    from .search import engines, run, strategies
+    from .search import engines, strategies
 
     cmd = args.cmd
     obj = objectives.get(cfg.optimiser.objective)
@@ -247,7 +216,7 @@ def _check_search(cfg, args: argparse.Namespace) -> None:
             study.check_resumable(args.out, prepared)
     if cmd in ("optimise", "validate", "sweep"):
         pop = cfg.optimiser.population if cmd != "sweep" else (64 if args.quick else cfg.sweep.population)
-        run.check_memory(pop)
+        runtime.check_memory(pop)
         native.check_steps(cfg)
         n = len(jax.devices())
         if jax.process_count() > 1 and pop % n:
@@ -261,7 +230,7 @@ def _checked(args: argparse.Namespace):
     """The validated config of a command, and its run directory claimed (locked) where it has one."""
     from . import config, distributed, rundir
     from .physics import geometry
-    from .search import run
+    from .search import checkpoints
 
     cfg = config.load(args.config, args.set)
     geometry.derive(cfg.geometry, cfg.segments, cfg.initial.q_deg)
@@ -272,29 +241,29 @@ def _checked(args: argparse.Namespace):
     if out is None or args.cmd in ("export-model", "bench"):
         return cfg, None
     rundir.check_target(out)
-    ckpt = out / run.CHECKPOINT
+    ckpt = out / checkpoints.CHECKPOINT
     if getattr(args, "cont", False):  # _resumable verifies the checkpoint
         args.resume = _resumable(ckpt, cfg)
         args.force = out.is_dir() and not args.resume
     elif getattr(args, "resume", False) and ckpt.exists():
-        run.load_checkpoint(ckpt, cfg)  # before any compile: one line if it does not belong here
+        checkpoints.load(ckpt, cfg)  # before any compile: one line if it does not belong here
     resume = getattr(args, "resume", False)
     if not distributed.writer():  # only process 0 writes the run directory
         return cfg, None
-    need = "config.toml" if args.cmd == "sweep" else run.CHECKPOINT
+    need = "config.toml" if args.cmd == "sweep" else checkpoints.CHECKPOINT
     lock = rundir.claim(out, resume, args.force, need if resume else None, config.to_toml(cfg))
     return cfg, lock
 
 
 def _resumable(ckpt: Path, cfg) -> bool:
-    from .search import run
+    from .search import checkpoints
 
     if not ckpt.exists():
         return False
     try:
-        run.load_checkpoint(ckpt, cfg)
+        checkpoints.load(ckpt, cfg)
         return True
-    except run.CheckpointError as e:
+    except checkpoints.CheckpointError as e:
         _log(f"swing-mjx: not resuming: {e}")
         return False
 
@@ -380,20 +349,20 @@ def main(argv: list[str] | None = None) -> int:
 
         print(config.to_toml(config.load(args.config, args.set)))
         return 0
-    host_devices()
-    _compilation_cache()
+    runtime.host_devices()
+    runtime.compilation_cache()
     from . import commands, config, distributed, rundir
     from .measures import kinematics
     from .physics import geometry
-    from .search import run
+    from .search import checkpoints
 
     errors = (
         config.ConfigError,
         geometry.GeometryError,
         kinematics.KinematicsError,
         rundir.RunDirError,
-        run.CheckpointError,
-        run.ResourceError,
+        checkpoints.CheckpointError,
+        runtime.ResourceError,
         distributed.DistributedError,
     )
     try:

@@ -10,10 +10,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import config, distributed, rundir
-from .measures import analysis, objectives
-from .outputs import export, pages, plots, report, swingfiles
-from .search import cmaes, engines, run
+from . import config, distributed, rundir, runtime
+from .measures import objectives
+from .outputs import analysis, export, pages, plots, report, swingfiles
+from .search import checkpoints, cmaes, engines, problem, run
 
 
 def _log(s: str) -> None:
@@ -24,17 +24,17 @@ def simulate_one(cfg: config.Config, out: Path | None, as_json: bool, argv: list
     """One swing with the config's timing; with `out`, its files, `summary.json` last. SIGTERM or
     SIGINT while a run directory is being made stops at once with one line and exit 75."""
     try:
-        with run.Signals(out is not None, writing=0):
+        with runtime.Signals(out is not None, writing=0):
             _simulate_into(cfg, out, as_json, argv)
-    except run.Interrupted as e:
+    except runtime.Interrupted as e:
         again = " ".join(a for a in (argv or ["swing-mjx", "simulate"]) if a != "--force") + " --force"
         _log(f"swing-mjx: stopped by {e.signame}; {out}/ is not finished: run it again with `{again}`")
-        return run.EXIT_INTERRUPTED
+        return runtime.EXIT_INTERRUPTED
     return 0
 
 
 def _simulate_into(cfg: config.Config, out: Path | None, as_json: bool, argv: list[str] | None) -> None:
-    prob = run.make_problem(cfg)
+    prob = problem.make_problem(cfg)
     rep, traj = analysis.analyse(prob, analysis.config_member(prob), log=_log)
     print(report.to_json(rep) if as_json else report.format_report(rep))
     if out is not None:
@@ -43,11 +43,11 @@ def _simulate_into(cfg: config.Config, out: Path | None, as_json: bool, argv: li
         _log("writing the trajectory, its exports and figures ...")
         swingfiles.write_swing(out, prob, traj, rep)
         pages.run_page(out, rep, "simulate")
-        run.save_json(out / "summary.json", rep)  # last: a directory without it is not a finished run
+        report.save_json(out / "summary.json", rep)  # last: a directory without it is not a finished run
         _log(f"wrote {out}/: summary.json, {swingfiles.SWING_FILES}, index.html")
 
 
-def _polish(prob: run.Problem, best: np.ndarray) -> dict | None:
+def _polish(prob: problem.Problem, best: np.ndarray) -> dict | None:
     opt = prob.cfg.optimiser
     if opt.polish_steps <= 0:
         return None
@@ -57,17 +57,17 @@ def _polish(prob: run.Problem, best: np.ndarray) -> dict | None:
     return polish.polish(prob, best, int(opt.polish_steps), opt.polish_lr, log=_log)
 
 
-def _save_optimum(out: Path, prob: run.Problem, res: dict, result: dict, traj, best: np.ndarray) -> None:
+def _save_optimum(out: Path, prob: problem.Problem, res: dict, result: dict, traj, best: np.ndarray) -> None:
     """The run's files, `best.json` last: a directory without it is not a finished run."""
     (out / "best.json").unlink(missing_ok=True)  # a resumed run's earlier one, until this one is whole
-    run.write_history(out / "history.csv", res["history"])
+    checkpoints.write_history(out / "history.csv", res["history"])
     _log("writing the trajectory, its exports and figures ...")
     swingfiles.write_swing(out, prob, traj, result["report"])
     plots.convergence(res["history"], out, prob.objective.unit)
     if prob.golfer is not None:
         plots.golfer_fit(prob.golfer, traj[0], out)
     pages.run_page(out, result, "optimise")
-    run.save_json(out / "best.json", result)
+    report.save_json(out / "best.json", result)
     _log(
         f"results in {out}/: best.json, history.csv, checkpoint.npz, convergence.png, {swingfiles.SWING_FILES}, "
         "index.html"
@@ -80,12 +80,12 @@ def _again(argv: list[str] | None) -> str:
     return again + ("" if "--resume" in again.split() else " --resume")
 
 
-def _continue_line(e: run.Interrupted, out: Path | None, argv: list[str] | None) -> str:
+def _continue_line(e: runtime.Interrupted, out: Path | None, argv: list[str] | None) -> str:
     return f"swing-mjx: stopped by {e.signame} {e.when}, checkpoint in {out}/: continue with `{_again(argv)}`"
 
 
 def _result(
-    prob: run.Problem, res: dict, best: np.ndarray, fitness: float, rep: dict, polish: dict | None
+    prob: problem.Problem, res: dict, best: np.ndarray, fitness: float, rep: dict, polish: dict | None
 ) -> dict:
     """best.json's content: the optimum, its report and how the search ended."""
     opt = prob.cfg.optimiser
@@ -111,7 +111,7 @@ def _result(
     return result
 
 
-def _report_and_write(prob: run.Problem, res: dict, out: Path | None, as_json: bool) -> None:
+def _report_and_write(prob: problem.Problem, res: dict, out: Path | None, as_json: bool) -> None:
     best, fitness = res["best_x"], float(res["best_f"])
     polish = _polish(prob, best)
     if polish is not None and polish["improved"]:
@@ -131,7 +131,7 @@ def optimise(
         (out / "config.toml").write_text(config.to_toml(cfg))
         rundir.record(out, cfg, argv)
     _log("building the model ...")
-    prob = run.make_problem(cfg)
+    prob = problem.make_problem(cfg)
     steps = engines.make_steps(prob)
     try:
         res = run.optimise(
@@ -139,23 +139,23 @@ def optimise(
         )
         if not writer:  # process 0 reports and writes
             return 0
-        ckpt = None if out is None else out / run.CHECKPOINT
-        with run.Signals(out is not None, writing=int(res["history"][-1][0]), checkpoint=ckpt):
+        ckpt = None if out is None else out / checkpoints.CHECKPOINT
+        with runtime.Signals(out is not None, writing=int(res["history"][-1][0]), checkpoint=ckpt):
             _report_and_write(prob, res, out, as_json)
-    except run.Interrupted as e:
+    except runtime.Interrupted as e:
         if writer:
             _log(_continue_line(e, out, argv))
-        return run.EXIT_INTERRUPTED
-    except run.WriteError as e:
+        return runtime.EXIT_INTERRUPTED
+    except rundir.WriteError as e:
         _log(
             f"swing-mjx: error: {e}; the run stopped, what it wrote before is intact: {_resume_hint(out, argv)}"
         )
-        return run.EXIT_WRITE_FAILED
+        return rundir.EXIT_WRITE_FAILED
     return 0
 
 
 def _resume_hint(out: Path | None, argv: list[str] | None) -> str:
-    if out is None or not (out / run.CHECKPOINT).is_file():
+    if out is None or not (out / checkpoints.CHECKPOINT).is_file():
         return "make room and run the command again"
     return f"make room and continue with `{_again(argv)}`"
 
@@ -174,11 +174,11 @@ def sweep(
         rundir.record(out, cfg, argv)
     try:
         return study.run_sweep(cfg, out, quick, log=_log, grid=grid, resume=resume)
-    except run.WriteError as e:
+    except rundir.WriteError as e:
         _log(
             f"swing-mjx: error: {e}; the sweep stopped, what it wrote before is intact: make room and continue with --resume"
         )
-        return run.EXIT_WRITE_FAILED
+        return rundir.EXIT_WRITE_FAILED
 
 
 def export_model(cfg: config.Config, path: Path, force: bool) -> int:

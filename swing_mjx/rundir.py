@@ -21,6 +21,7 @@ import os
 import platform
 import subprocess
 import sys
+from collections.abc import Callable
 from importlib import metadata
 from pathlib import Path
 
@@ -215,3 +216,23 @@ def unfinished(out: Path) -> str | None:
     if (out / "checkpoint.npz").is_file():
         return f"'{out}': not a finished run (a checkpoint, no best.json): continue it with `{resume_command(out)}`"
     return None
+
+
+class WriteError(Exception):
+    """A run's file that could not be written (a full disk, a lost mount): one line; the file as it
+    was before the write is intact."""
+
+
+EXIT_WRITE_FAILED = 74  # sysexits' EX_IOERR: the run stopped because a file could not be written
+
+
+def write_atomic(path: Path, write: Callable[[Path], None]) -> None:
+    """`write(tmp)` then `tmp` renamed onto `path`, so `path` is the old file or the new one, never
+    half of one. A failed write leaves `path` as it was and raises WriteError."""
+    tmp = path.with_name(path.name + ".tmp")
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except OSError as e:
+        tmp.unlink(missing_ok=True)
+        raise WriteError(f"cannot write '{path}' ({e.strerror or e})") from None

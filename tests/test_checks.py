@@ -6,10 +6,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from swing_mjx.measures import checks, readings
+from swing_mjx.measures import checks
 from swing_mjx.names import JOINTS
 from swing_mjx.outputs import report
 from swing_mjx.physics import geometry, model, outcomes
+from swing_mjx.studies import readings
 
 T_IMP = 0.30
 

@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swing_mjx import cli
-from swing_mjx.search import run
+from swing_mjx import cli, rundir, runtime
+from swing_mjx.search import checkpoints, run
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = [
@@ -80,7 +80,9 @@ def _interrupt_and_resume(tmp_path: Path, stage: str, sig: signal.Signals, unint
         assert rc == -signal.SIGKILL
     else:
         stops = [line for line in rest.splitlines() if "stopped by SIGTERM" in line]
-        assert rc == run.EXIT_INTERRUPTED and len(stops) == 1 and stops[0].endswith("--resume`"), rest[-2000:]
+        assert rc == runtime.EXIT_INTERRUPTED and len(stops) == 1 and stops[0].endswith("--resume`"), rest[
+            -2000:
+        ]
     assert not (out / "best.json").exists()  # not taken for a finished run
     done = _run(out, "--resume")
     assert done.returncode == 0, done.stderr[-2000:]
@@ -116,12 +118,12 @@ def test_a_full_disk_at_a_checkpoint_stops_in_one_line_and_keeps_the_previous_on
 
     monkeypatch.setattr(run.np, "savez", full_on_the_third)
     sets = [arg for s in SMALL for arg in ("--set", s)]
-    assert cli.main(["optimise", "configs/quick.toml", "--out", str(out), *sets]) == run.EXIT_WRITE_FAILED
+    assert cli.main(["optimise", "configs/quick.toml", "--out", str(out), *sets]) == rundir.EXIT_WRITE_FAILED
     lines = [line for line in capsys.readouterr().err.splitlines() if line.startswith("swing-mjx: error:")]
     assert len(lines) == 1 and "No space left on device" in lines[0] and lines[0].endswith("--resume`")
-    state, hist = run.load_checkpoint(out / run.CHECKPOINT, _config())
+    state, hist = checkpoints.load(out / checkpoints.CHECKPOINT, _config())
     assert int(state.gen) == 2 and len(hist) == 2  # generations 0 and 1: the second checkpoint, whole
-    assert not (out / (run.CHECKPOINT + ".tmp")).exists() and not (out / "best.json").exists()
+    assert not (out / (checkpoints.CHECKPOINT + ".tmp")).exists() and not (out / "best.json").exists()
 
 
 def _config():

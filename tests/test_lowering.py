@@ -10,7 +10,7 @@ from jax import lax
 from mujoco import mjx
 
 from swing_mjx.physics import lowering
-from swing_mjx.search import run
+from swing_mjx.search import problem
 
 RNG = np.random.default_rng(0)
 
@@ -98,11 +98,11 @@ def test_rewritten_evaluation_equals_the_plain_one():
     from swing_mjx import config
 
     cfg = config.load("configs/paper.toml", ["sim.horizon=0.3"])
-    prob = run.make_problem(cfg)
+    prob = problem.make_problem(cfg)
     x = prob.lo + jax.random.uniform(jax.random.PRNGKey(0), (8, 8)) * (prob.hi - prob.lo)
 
     def f(x):
-        return run.evaluate(prob, x, prob.default_params)
+        return problem.evaluate(prob, x, prob.default_params)
 
     a, b = jax.jit(f)(x), jax.jit(lowering.rewrite(f))(x)
     for u, v in zip(a, b):

@@ -4,14 +4,15 @@ import numpy as np
 import pytest
 
 from swing_mjx import config
-from swing_mjx.measures import analysis, objectives
+from swing_mjx.measures import objectives
+from swing_mjx.outputs import analysis
 from swing_mjx.physics import simulate
-from swing_mjx.search import native_search, run
+from swing_mjx.search import native_search, problem, run
 
 
 @pytest.fixture(scope="module")
 def prob(cfg, su):
-    return run.make_problem(config.merge(cfg, {"optimiser": {"population": 6, "generations": 2}}), su)
+    return problem.make_problem(config.merge(cfg, {"optimiser": {"population": 6, "generations": 2}}), su)
 
 
 def test_the_c_engine_scores_a_population_as_mjx_does(prob, su, params):
@@ -24,8 +25,8 @@ def test_the_c_engine_scores_a_population_as_mjx_does(prob, su, params):
     fn, pn, gn = native_search.evaluate(prob, x)
     ball = simulate.ball_of(su, params)
     for i in range(6):
-        timing, p = run.member(prob, x[i], params)
-        s = run.summary_jit(su, timing, p, prob.ref)
+        timing, p = problem.member(prob, x[i], params)
+        s = problem.summary_jit(su, timing, p, prob.ref)
         pens = objectives.penalties(s, ball, prob.cfg.penalty)
         assert fn[i] == pytest.approx(
             float(objectives.score(prob.objective, s, ball, prob.cfg.penalty)), abs=0.02
@@ -50,7 +51,7 @@ def test_rk4_rollout_scores_as_the_report_does(prob, params):
 
     from swing_mjx.physics import controls, native
 
-    rk = run.make_problem(config.merge(prob.cfg, {"sim": {"integrator": "rk4", "dt": 0.0005}}))
+    rk = problem.make_problem(config.merge(prob.cfg, {"sim": {"integrator": "rk4", "dt": 0.0005}}))
     x0 = analysis.config_member(rk)
     f = native_search.evaluate(rk, x0[None])[0][0]
     c = controls.unravel(rk.objective.controls, x0)

@@ -146,10 +146,9 @@ def test_strict_json_turns_every_non_finite_number_into_null():
 
 def test_validation_result_reports_rmse_scales_and_fit():
     from swing_mjx.outputs import report
-    from swing_mjx.search import run
 
     s = summary(sse=jnp.asarray([4.0, 16.0, 36.0]) * 10, n_ref=10)
-    rep, f = run.summary_report(objectives.VALIDATE, PEN, s, BALL)
+    rep, f = report.summary_report(objectives.VALIDATE, PEN, s, BALL)
     result = {
         "report": rep,
         "variables": {"tm_scale": 0.981, "omega_scale": 1.004},

@@ -9,19 +9,19 @@ import pytest
 from swing_mjx import config
 from swing_mjx.physics import model, native, simulate
 from swing_mjx.physics.simulate import COL
-from swing_mjx.search import run
+from swing_mjx.search import problem
 
 
 @pytest.fixture(scope="module")
 def both(su, built, cfg, timing, params):
-    rows, _, _ = run.trajectory_jit(su, timing, params)
+    rows, _, _ = problem.trajectory_jit(su, timing, params)
     ref, _, _ = native.trajectory(built, cfg, timing, su.n_steps)
     return np.asarray(rows), ref
 
 
 @pytest.fixture(scope="module")
 def s(su, timing, params):
-    return run.summary_jit(su, timing, params, simulate.Ref.none())
+    return problem.summary_jit(su, timing, params, simulate.Ref.none())
 
 
 def test_mjx_matches_c_over_the_whole_downswing(both, s):

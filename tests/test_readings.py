@@ -6,9 +6,9 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from swing_mjx.measures import readings
 from swing_mjx.physics import geometry, simulate
-from swing_mjx.search import run
+from swing_mjx.search import problem
+from swing_mjx.studies import readings
 
 OTHER = {
     "wrist_axis_deg": 25.0,
@@ -26,8 +26,8 @@ def test_a_traced_reading_runs_as_its_own_model(cfg, built, su, params, timing):
     assert readings.same_structure(built, b)
     assert not np.allclose(b.mj.body_quat, built.mj.body_quat)
     p = dataclasses.replace(params, geometry=simulate.GeometryParams.from_built(b))
-    traced = run.summary_jit(su, timing, p, simulate.Ref.none())
-    own = run.summary_jit(
+    traced = problem.summary_jit(su, timing, p, simulate.Ref.none())
+    own = problem.summary_jit(
         simulate.setup(b, c), timing, simulate.default_params(b, c.timing), simulate.Ref.none()
     )
     assert bool(own.impact) and bool(traced.impact)

@@ -10,11 +10,10 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from swing_mjx import cli, config
+from swing_mjx import cli, config, runtime
 from swing_mjx.measures import kinematics, objectives
 from swing_mjx.outputs import report
 from swing_mjx.physics.simulate import COL, NS, Summary
-from swing_mjx.search import run
 from swing_mjx.studies.sweeps import flexes as sweep
 
 PAPER = str(Path("configs/paper.toml").resolve())
@@ -115,14 +114,14 @@ def _summary(impact: bool) -> Summary:
 @pytest.mark.parametrize("impact", [False, True])
 def test_validate_reports_rmse_and_fitness_without_speed_penalties(impact):
     ball = jnp.asarray([0.0, -1.0, 0.03])
-    rep, f = run.summary_report(objectives.VALIDATE, config.Penalty(), _summary(impact), ball)
+    rep, f = report.summary_report(objectives.VALIDATE, config.Penalty(), _summary(impact), ball)
     text = report.format_report(rep)
     assert "RMSE to the golfer torso 2.00  arm 1.00  club 3.00 deg" in text
     assert f"fitness {f:.2f} -RMSE deg (the report's swing" in text and f == pytest.approx(
         -np.sqrt(14 / 3), rel=1e-6
     )
     assert "penalties" not in text and "penalties" not in rep  # the -RMSE fitness has none
-    speed, _ = run.summary_report(objectives.SPEED, config.Penalty(), _summary(True), ball)
+    speed, _ = report.summary_report(objectives.SPEED, config.Penalty(), _summary(True), ball)
     assert speed["penalties"]["face"] == pytest.approx(7.0)
 
 
@@ -224,12 +223,12 @@ def test_the_compilation_cache_is_the_users_and_can_be_switched_off(monkeypatch,
 
     before = jax.config.jax_compilation_cache_dir
     monkeypatch.setenv("SWING_MJX_CACHE", "off")
-    assert cli._compilation_cache() is None
+    assert runtime.compilation_cache() is None
     monkeypatch.delenv("JAX_COMPILATION_CACHE_DIR", raising=False)
     monkeypatch.delenv("SWING_MJX_CACHE")
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     try:
-        assert cli._compilation_cache() == str(tmp_path / "swing_mjx" / "jax")
+        assert runtime.compilation_cache() == str(tmp_path / "swing_mjx" / "jax")
         assert jax.config.jax_compilation_cache_dir == str(tmp_path / "swing_mjx" / "jax")
     finally:
         jax.config.update("jax_compilation_cache_dir", before)

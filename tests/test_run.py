@@ -7,15 +7,15 @@ import numpy as np
 import pytest
 from conftest import TINY
 
-from swing_mjx import cli, config
+from swing_mjx import cli, config, runtime
 from swing_mjx.outputs import report
-from swing_mjx.search import run
+from swing_mjx.search import checkpoints, problem, run, stopping
 
 
 @pytest.fixture(scope="module")
 def tiny():
     cfg = config.load("configs/quick.toml", TINY)
-    prob = run.make_problem(cfg)
+    prob = problem.make_problem(cfg)
     return cfg, prob, run.make_steps(prob)
 
 
@@ -34,7 +34,7 @@ def test_same_seed_same_result_and_resume_equals_uninterrupted(tiny, tmp_path):
 
 
 def test_a_resume_compiles_the_evaluation_once_as_a_fresh_run_does(tiny, tmp_path, caplog):
-    """The restored state has a fresh state's dtypes and placement (run.placed), so the resumed
+    """The restored state has a fresh state's dtypes and placement (checkpoints.placed), so the resumed
     run compiles its evaluate-and-tell once, on its first generation, not again on its second."""
     import logging
 
@@ -245,7 +245,7 @@ def finished(tiny, tmp_path_factory):
     cfg, prob, steps = tiny
     out = tmp_path_factory.mktemp("finished")
     res = run.optimise(prob, out, step_fns=steps, log=lambda s: None)
-    return out / run.CHECKPOINT, res
+    return out / checkpoints.CHECKPOINT, res
 
 
 def _damaged(src, dst, **changes):
@@ -268,8 +268,8 @@ def _damaged(src, dst, **changes):
 def test_checkpoint_that_does_not_belong_is_refused(tiny, finished, tmp_path, change, words):
     cfg, _, _ = tiny
     bad = _damaged(finished[0], tmp_path / "c.npz", **change)
-    with pytest.raises(run.CheckpointError) as e:
-        run.load_checkpoint(bad, cfg)
+    with pytest.raises(checkpoints.CheckpointError) as e:
+        checkpoints.load(bad, cfg)
     assert words in str(e.value) and "\n" not in str(e.value)
 
 
@@ -290,14 +290,14 @@ def test_damaged_checkpoint_is_one_line(tiny, finished, tmp_path, damage):
         data = bytes(b)
     p = tmp_path / "c.npz"
     p.write_bytes(data)
-    with pytest.raises(run.CheckpointError, match="unreadable|shape|non-finite|config"):
-        run.load_checkpoint(p, cfg)
+    with pytest.raises(checkpoints.CheckpointError, match="unreadable|shape|non-finite|config"):
+        checkpoints.load(p, cfg)
 
 
 def test_a_population_of_another_size_names_the_key(tiny, finished):
     cfg, _, _ = tiny
-    with pytest.raises(run.CheckpointError, match="optimiser.population differ"):
-        run.load_checkpoint(finished[0], config.merge(cfg, {"optimiser": {"population": 16}}))
+    with pytest.raises(checkpoints.CheckpointError, match="optimiser.population differ"):
+        checkpoints.load(finished[0], config.merge(cfg, {"optimiser": {"population": 16}}))
 
 
 def test_resume_extends_a_finished_run(tiny, finished, tmp_path):
@@ -307,8 +307,8 @@ def test_resume_extends_a_finished_run(tiny, finished, tmp_path):
     cfg, prob, steps = tiny
     out = tmp_path / "run"
     out.mkdir()
-    shutil.copy(finished[0], out / run.CHECKPOINT)
-    longer = run.make_problem(config.merge(cfg, {"optimiser": {"generations": 6}}), prob.setup)
+    shutil.copy(finished[0], out / checkpoints.CHECKPOINT)
+    longer = problem.make_problem(config.merge(cfg, {"optimiser": {"generations": 6}}), prob.setup)
     lines = []
     res = run.optimise(longer, out, resume=True, step_fns=steps, log=lines.append)
     assert [int(g) for g in res["history"][:, 0]] == list(range(7))
@@ -376,9 +376,9 @@ def test_out_inside_a_file_or_unwritable(tmp_path, capsys):
 
 
 def test_population_too_large_for_memory_is_refused(capsys, tmp_path):
-    with pytest.raises(run.ResourceError, match="GiB available"):
-        run.check_memory(10**6, available=2**30)
-    assert run.check_memory(100, available=2**30) == 100 * run.BYTES_PER_MEMBER
+    with pytest.raises(runtime.ResourceError, match="GiB available"):
+        runtime.check_memory(10**6, available=2**30)
+    assert runtime.check_memory(100, available=2**30) == 100 * runtime.BYTES_PER_MEMBER
     out = tmp_path / "run"
     rc, _, err = _cli(
         ["optimise", "configs/paper.toml", "--set", "optimiser.population=10000000", "--out", str(out)],
@@ -398,9 +398,9 @@ def test_force_keeps_the_previous_run_and_continue_resumes_only_its_own(tiny, fi
     (out / "notes.txt").write_text("mine")
     rundir.claim(out, force=True).close()
     assert (out.with_name("run.1") / "notes.txt").read_text() == "mine" and not (out / "notes.txt").exists()
-    shutil.copy(finished[0], out / run.CHECKPOINT)
-    assert cli._resumable(out / run.CHECKPOINT, cfg)  # what --continue (make run) resumes
-    assert not cli._resumable(out / run.CHECKPOINT, config.merge(cfg, {"sim": {"dt": 0.0004}}))
+    shutil.copy(finished[0], out / checkpoints.CHECKPOINT)
+    assert cli._resumable(out / checkpoints.CHECKPOINT, cfg)  # what --continue (make run) resumes
+    assert not cli._resumable(out / checkpoints.CHECKPOINT, config.merge(cfg, {"sim": {"dt": 0.0004}}))
     assert not cli._resumable(tmp_path / "none.npz", cfg)
 
 
@@ -425,11 +425,11 @@ def test_sigterm_checkpoints_and_resume_gives_the_uninterrupted_best(
         return progress(g, *a)
 
     monkeypatch.setattr(run, "_progress", term_after_one)
-    assert cli.main(args) == run.EXIT_INTERRUPTED == 75
+    assert cli.main(args) == runtime.EXIT_INTERRUPTED == 75
     err = capsys.readouterr().err.splitlines()
     stop = [line for line in err if "stopped by" in line]
     assert len(stop) == 1 and "SIGTERM after generation 1" in stop[0] and stop[0].endswith("--resume`")
-    assert (out / run.CHECKPOINT).is_file() and not (out / "best.json").exists()
+    assert (out / checkpoints.CHECKPOINT).is_file() and not (out / "best.json").exists()
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # the handler is the run's only
     monkeypatch.setattr(run, "_progress", progress)
     assert cli.main(args + ["--resume"]) == 0
@@ -463,11 +463,11 @@ def test_sigterm_while_writing_the_results_leaves_no_finished_run(
         return write_swing(*a, **k)
 
     monkeypatch.setattr(commands.swingfiles, "write_swing", term_while_writing)
-    assert cli.main(args) == run.EXIT_INTERRUPTED
+    assert cli.main(args) == runtime.EXIT_INTERRUPTED
     stop = [line for line in capsys.readouterr().err.splitlines() if "stopped by" in line]
     assert len(stop) == 1 and "SIGTERM while writing the results of generation 4" in stop[0]
     assert stop[0].endswith("--resume`")
-    assert (out / run.CHECKPOINT).is_file() and not (out / "best.json").exists()
+    assert (out / checkpoints.CHECKPOINT).is_file() and not (out / "best.json").exists()
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
     monkeypatch.setattr(commands.swingfiles, "write_swing", write_swing)
     assert cli.main(args + ["--resume"]) == 0
@@ -497,7 +497,7 @@ def test_sigterm_while_a_simulation_writes_its_files_leaves_no_finished_run(tmp_
         return write_swing(*a, **k)
 
     monkeypatch.setattr(commands.swingfiles, "write_swing", term_while_writing)
-    assert cli.main(["simulate", "configs/quick.toml", "--out", str(out)]) == run.EXIT_INTERRUPTED
+    assert cli.main(["simulate", "configs/quick.toml", "--out", str(out)]) == runtime.EXIT_INTERRUPTED
     stop = [line for line in capsys.readouterr().err.splitlines() if "stopped by" in line]
     assert stop == [
         f"swing-mjx: stopped by SIGTERM; {out}/ is not finished: run it again with "
@@ -519,7 +519,7 @@ def test_restarts_run_names_its_stop_and_resumes_to_the_uninterrupted_result(tmp
         "optimiser.restart_instances=2",
         "optimiser.generations=6",
     ]
-    prob = run.make_problem(config.load("configs/quick.toml", sets))
+    prob = problem.make_problem(config.load("configs/quick.toml", sets))
     steps = run.make_steps(prob)
     full = run.optimise(prob, tmp_path / "a", step_fns=steps, log=lambda s: None)
     part = run.optimise(prob, tmp_path / "b", step_fns=steps, log=lambda s: None, stop_after=2)
@@ -530,7 +530,7 @@ def test_restarts_run_names_its_stop_and_resumes_to_the_uninterrupted_result(tmp
     # one group of 8 (TolFun may fire after its 40 look-back generations), every end agreeing
     easy = ["optimiser.cma_tol_fun=1e9", "optimiser.restart_agree_tol=1e9", "optimiser.restart_agree=1"]
     easy += ["optimiser.restart_instances=1", "optimiser.generations=60"]
-    agreed = run.make_problem(config.load("configs/quick.toml", sets + easy), prob.setup)
+    agreed = problem.make_problem(config.load("configs/quick.toml", sets + easy), prob.setup)
     lines = []
     res = run.optimise(agreed, None, step_fns=run.make_steps(agreed), log=lines.append)
     assert res["stopped"] == "Agreement" and any("test Agreement holds" in line for line in lines)
@@ -548,17 +548,17 @@ def test_resume_or_force_without_out_is_refused(capsys):
 def test_plateau_rule_by_hand():
     opt = config.Optimiser(plateau_generations=3, plateau_tolerance=0.01)
     hist = [[g, b] for g, b in enumerate([1.0, 2.0, 2.005, 2.008, 2.009])]
-    assert run.plateau(hist[:4], opt) is None  # 2.008 - 1.0 over the last 3
-    assert run.plateau(hist, opt) == pytest.approx(0.009)  # 2.009 - 2.0: converged
-    assert run.plateau(hist, config.Optimiser(plateau_generations=0)) is None  # off
-    assert run.plateau(hist, config.Optimiser(plateau_generations=3, plateau_tolerance=0.001)) is None
+    assert stopping.plateau(hist[:4], opt) is None  # 2.008 - 1.0 over the last 3
+    assert stopping.plateau(hist, opt) == pytest.approx(0.009)  # 2.009 - 2.0: converged
+    assert stopping.plateau(hist, config.Optimiser(plateau_generations=0)) is None  # off
+    assert stopping.plateau(hist, config.Optimiser(plateau_generations=3, plateau_tolerance=0.001)) is None
 
 
 def test_a_converged_search_stops_and_its_resume_has_nothing_left(tiny, tmp_path):
     """A tolerance no gain can beat: the run stops after generation 1 (the rule needs one
     generation of history), checkpointed; resumed, it runs nothing more."""
     cfg, prob, steps = tiny
-    conv = run.make_problem(
+    conv = problem.make_problem(
         config.merge(cfg, {"optimiser": {"plateau_generations": 1, "plateau_tolerance": 1e9}}), prob.setup
     )
     lines = []
@@ -568,7 +568,7 @@ def test_a_converged_search_stops_and_its_resume_has_nothing_left(tiny, tmp_path
     again = run.optimise(conv, tmp_path / "r", resume=True, step_fns=steps, log=lines.append)
     assert again["best_f"] == res["best_f"] and "nothing left to run" in lines[-1]
     # off again (a resumable key), the same checkpoint runs on to the ceiling
-    off = run.make_problem(cfg, prob.setup)
+    off = problem.make_problem(cfg, prob.setup)
     full = run.optimise(off, tmp_path / "r", resume=True, step_fns=steps, log=lines.append)
     assert [int(g) for g in full["history"][:, 0]] == list(range(5))
 
@@ -577,7 +577,7 @@ def test_a_converged_search_stops_and_its_resume_has_nothing_left(tiny, tmp_path
 def test_cmaes_run_resumes_to_the_uninterrupted_result(tmp_path):
     """The CMA-ES state (mean, step, covariance, paths) checkpoints and resumes like the GA's."""
     cfg = config.load("configs/quick.toml", TINY + ["optimiser.strategy='cmaes'"])
-    prob = run.make_problem(cfg)
+    prob = problem.make_problem(cfg)
     steps = run.make_steps(prob)
     a = run.optimise(prob, tmp_path / "a", step_fns=steps, log=lambda s: None)
     run.optimise(prob, tmp_path / "c", step_fns=steps, log=lambda s: None, stop_after=2)

@@ -12,9 +12,10 @@ import pytest
 
 from swing_mjx import config
 from swing_mjx.measures import objectives
+from swing_mjx.outputs import report
 from swing_mjx.physics import controls, simulate
 from swing_mjx.physics.simulate import COL
-from swing_mjx.search import run
+from swing_mjx.search import problem
 
 PKG = pathlib.Path(__file__).resolve().parent.parent / "swing_mjx"
 
@@ -80,9 +81,21 @@ def test_the_import_graph_sees_subpackages():
     graph = _package_imports()
     assert "studies.sweeps.points" in graph and "config" in graph["studies.sweeps.points"]
     assert (
-        "search.run" in graph["studies.sweeps.search"]
+        "search.problem" in graph["studies.sweeps.search"]
         and "physics.simulate" in graph["studies.sweeps.search"]
     )
+
+
+def test_one_checkpoint_format_and_one_resume_rule():
+    """The keys a resume may change are read in one place (checkpoints.resume_differences), which
+    the run and the sweep both call; the run loop stays short."""
+    readers = [p.relative_to(PKG).as_posix() for p in PKG.rglob("*.py") if "RESUMABLE_KEYS" in p.read_text()]
+    assert readers == ["search/checkpoints.py"]
+    callers = {
+        p.relative_to(PKG).as_posix() for p in PKG.rglob("*.py") if "resume_differences(" in p.read_text()
+    }
+    assert {"search/checkpoints.py", "studies/sweeps/search.py", "studies/sweeps/study.py"} <= callers
+    assert len((PKG / "search/run.py").read_text().splitlines()) <= 250
 
 
 def test_the_package_shows_its_layers_as_folders():
@@ -138,10 +151,31 @@ def total_speed():
 
 def test_a_third_objective_is_one_registry_entry(total_speed, su):
     cfg = config.load("configs/paper.toml", ["optimiser.objective='total_speed'"])
-    prob = run.make_problem(cfg, su)
+    prob = problem.make_problem(cfg, su)
     assert prob.objective is total_speed and prob.names == controls.names(controls.Timing)
     x = controls.ravel(controls.from_config(controls.Timing, cfg.timing), xp=np)
-    _, rep, f = run.evaluate_member(prob, x)
+    _, rep, f = report.evaluate_member(prob, x)
     speed = rep["clubhead_speed_mps"] - sum(rep["penalties"].values())
     assert f == pytest.approx(speed, abs=1e-3) and rep["objective"] == "total_speed"
     assert f > rep["clubhead_velocity_mps"][0] - sum(rep["penalties"].values())  # not Gx
+
+
+LAYER_ORDER = ["physics", "measures", "search", "outputs", "studies"]  # each imports only those before it
+APP = {"cli", "commands", "__main__"}
+
+
+def _layer(module: str) -> int:
+    head = module.split(".")[0]
+    if head in APP:
+        return len(LAYER_ORDER)
+    return LAYER_ORDER.index(head) if head in LAYER_ORDER else -1  # the shared top: config, rundir, ...
+
+
+def test_no_layer_imports_one_above_it():
+    ups = [
+        f"{m} -> {d}"
+        for m, deps in _package_imports().items()
+        for d in deps
+        if d not in LAYER_ORDER and _layer(d) > _layer(m)
+    ]
+    assert not ups, ups

@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from swing_mjx import cli, config
+from swing_mjx import cli, config, runtime
 from swing_mjx.physics import model
-from swing_mjx.search import run
+from swing_mjx.search import problem
 from swing_mjx.studies.sweeps import points, search, study
 
 TINY = ["sim.horizon=0.3", "sim.dt=0.0005", "sweep.population=8", "optimiser.checkpoint_every=1"]
@@ -184,7 +184,7 @@ def test_a_killed_sweep_resumes_without_redoing_finished_points(swept, tmp_path)
 @pytest.mark.slow  # its own two-point compile (~1 min on 2 cores): make test-all
 def test_a_search_killed_between_generations_resumes_to_the_same_best(tmp_path):
     cfg = config.load("configs/quick.toml", TINY + ["optimiser.population=8", "optimiser.generations=2"])
-    prob = run.make_problem(cfg)
+    prob = problem.make_problem(cfg)
     cfgs = [points.point_config(cfg, {"timing.tm_scale": s}) for s in (0.9, 1.1)]
     bases = points.stack([points.params_of(c, model.build(c), False) for c in cfgs])
     labels = ["a", "b"]
@@ -196,7 +196,7 @@ def test_a_search_killed_between_generations_resumes_to_the_same_best(tmp_path):
             os.kill(os.getpid(), signal.SIGTERM)
 
     ckpt = tmp_path / "group0.npz"
-    with pytest.raises(run.Interrupted):
+    with pytest.raises(runtime.Interrupted):
         search.optimise_group(prob, bases, labels, ckpt, killed, steps)
     lines: list[str] = []
     again = search.optimise_group(prob, bases, labels, ckpt, lines.append, steps)

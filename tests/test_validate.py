@@ -6,12 +6,12 @@ import numpy as np
 
 from swing_mjx import config
 from swing_mjx.physics import controls
-from swing_mjx.search import run
+from swing_mjx.search import problem
 
 
 def test_true_controls_fit_the_synthetic_golfer_and_perturbed_ones_do_not():
     cfg = config.load("configs/validate.toml")
-    prob = run.make_problem(cfg)
+    prob = problem.make_problem(cfg)
     g = prob.golfer
     assert np.all(g.r2 > 0.99)
     truth = config.load("configs/golfer_example_truth.toml").timing  # the controls that made the file
@@ -20,7 +20,7 @@ def test_true_controls_fit_the_synthetic_golfer_and_perturbed_ones_do_not():
     late[1] += 0.03  # shoulder on 30 ms later
     weak = true.copy()
     weak[8] = 0.8  # 20 % weaker muscles
-    f, _, _ = jax.jit(run.evaluate, static_argnums=0)(
+    f, _, _ = jax.jit(problem.evaluate, static_argnums=0)(
         prob, jnp.asarray(np.stack([true, late, weak])), prob.default_params
     )
     rmse = -np.asarray(f)
@@ -28,8 +28,8 @@ def test_true_controls_fit_the_synthetic_golfer_and_perturbed_ones_do_not():
     # per angle, the true controls miss the fitted curves by no more than the fit misses the data
     # itself (the 0.5 deg noise, and the 6th-degree polynomial: the club's fast release near impact
     # is what it follows worst)
-    timing, p = run.member(prob, jnp.asarray(true), prob.default_params)
-    s = run.summary_jit(prob.setup, timing, p, prob.ref)
+    timing, p = problem.member(prob, jnp.asarray(true), prob.default_params)
+    s = problem.summary_jit(prob.setup, timing, p, prob.ref)
     per_angle = np.sqrt(np.asarray(s.sse) / int(s.n_ref))
     fit = np.sqrt(np.mean((np.stack([np.polyval(c, g.t) for c in g.coef], axis=1) - g.raw) ** 2, axis=0))
     assert np.all(per_angle <= fit + 0.1), (per_angle, fit)

@@ -27,12 +27,12 @@ def worker(args: argparse.Namespace) -> None:
     import jax
 
     from swing_mjx import config, distributed
-    from swing_mjx.search import run
+    from swing_mjx.search import problem, run
 
     if args.processes > 1:
         distributed.initialize(distributed.Cluster(f"127.0.0.1:{args.port}", args.processes, args.process_id))
     cfg = config.load("configs/paper.toml", [f"optimiser.population={args.population}"])
-    prob = run.make_problem(cfg)
+    prob = problem.make_problem(cfg)
     first, step = run.make_steps(prob)
     key = jax.random.PRNGKey(0)
     state, *_ = first(key, prob.default_params)
@@ -48,7 +48,7 @@ def worker(args: argparse.Namespace) -> None:
             "processes": args.processes,
             "devices": len(jax.devices()),
             "population": args.population,
-            "lowered": run.lowered(cfg.sim, args.population),
+            "lowered": problem.lowered(cfg.sim, args.population),
             "s_per_generation": round(dt, 3),
             "members_per_s": round(args.population / dt, 1),
         }

@@ -22,7 +22,7 @@ import jax.numpy as jnp
 from swing_mjx import config
 from swing_mjx.names import PAPER_OFFSET
 from swing_mjx.physics import lowering, muscles, simulate
-from swing_mjx.search import run
+from swing_mjx.search import problem
 
 STEPS = 200
 
@@ -53,10 +53,10 @@ def bodies(su: simulate.Setup, mxp, timing, p, ref):
 
 def main(pop: int = 1024) -> None:
     cfg = config.load("configs/paper.toml", ["sim.stop_at_impact=false"])
-    prob = run.make_problem(cfg)
+    prob = problem.make_problem(cfg)
     su = prob.setup
     x = prob.lo + jax.random.uniform(jax.random.PRNGKey(0), (pop, len(prob.lo))) * (prob.hi - prob.lo)
-    timing, p = run.member(prob, x, prob.default_params)
+    timing, p = problem.member(prob, x, prob.default_params)
 
     def runner(stage: str):
         def f(timing, p):

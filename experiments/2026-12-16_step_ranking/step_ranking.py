@@ -36,7 +36,7 @@ with contextlib.redirect_stdout(sys.stderr):
     from swing_mjx import config
     from swing_mjx.measures import objectives
     from swing_mjx.physics import controls, model, native, simulate
-    from swing_mjx.search import run
+    from swing_mjx.search import problem
 
 CANDIDATES = [("euler", dt) for dt in (0.0002, 0.0004, 0.0005, 0.0008, 0.001)] + [
     ("rk4", 0.0005),
@@ -67,7 +67,7 @@ def fitness(
 
 
 def populations(cfg: config.Config, n: int, sigma: float, seed: int) -> dict[str, np.ndarray]:
-    prob = run.make_problem(cfg)
+    prob = problem.make_problem(cfg)
     rng = np.random.default_rng(seed)
     lo, hi = prob.lo, prob.hi
     x0 = np.asarray(controls.ravel(controls.from_config(prob.objective.controls, cfg.timing), xp=np))

@@ -2,7 +2,7 @@
 
 Usage: python experiments/2026-12-17_plateau_cost/plateau_cost.py [docs/strategies_curves.npz] [--n 20] [--tol 0.01]
 
-For each search run to its ceiling, the generation where run.plateau's rule (no gain above `tol`
+For each search run to its ceiling, the generation where stopping.plateau's rule (no gain above `tol`
 over `n` generations) would have stopped it, the best there against the best at the ceiling, and
 the seconds saved. Prints a Markdown table.
 """
@@ -15,7 +15,7 @@ import numpy as np
 
 
 def stop_at(best: np.ndarray, n: int, tol: float) -> int:
-    """The last generation run under the rule (as run.plateau: gain over the last n <= tol)."""
+    """The last generation run under the rule (as stopping.plateau: gain over the last n <= tol)."""
     for g in range(n, len(best)):
         if best[g] - best[g - n] <= tol:
             return g

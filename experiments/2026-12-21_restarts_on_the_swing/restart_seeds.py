@@ -18,8 +18,8 @@ import time
 import numpy as np
 
 from swing_mjx import config
-from swing_mjx.measures import analysis
-from swing_mjx.search import engines, run
+from swing_mjx.outputs import analysis
+from swing_mjx.search import engines, problem, run
 
 BASE = [
     'optimiser.strategy="restarts"',
@@ -34,7 +34,7 @@ BASE = [
 
 def one_seed(cfg: config.Config) -> dict:
     t0 = time.time()
-    prob = run.make_problem(cfg)
+    prob = problem.make_problem(cfg)
     res = run.optimise(prob, step_fns=engines.make_steps(prob), log=lambda s: None, cold=True)
     searched = time.time() - t0
     rep, _ = analysis.analyse(prob, res["best_x"], res["best_f"])

@@ -10,15 +10,19 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 from typing import Any
 
+import jax
 import jax.numpy as jnp
 import numpy as np
 
+from .. import config, rundir
 from ..measures import checks, objectives
 from ..names import JOINTS
-from ..physics import model
+from ..physics import model, simulate
 from ..physics.simulate import COL, Summary
+from ..search import problem
 
 STATUSES = ("impact", "miss", "no_impact", "diverged")
 
@@ -254,3 +258,36 @@ def format_result(result: dict) -> str:
         r2 = result["golfer_fit_r2"]
         text += "\ngolfer fit R^2     " + "  ".join(f"{k} {x:.4f}" for k, x in r2.items())
     return text
+
+
+def save_json(path: Path, obj: dict) -> None:
+    """`obj` as strict JSON at `path`, written atomically."""
+    rundir.write_atomic(path, lambda tmp: tmp.write_text(to_json(obj, indent=2)))
+
+
+def summary_report(
+    obj: objectives.Objective,
+    pen: config.Penalty,
+    s: simulate.Summary,
+    ball: jax.Array,
+    bc: config.Ball | None = None,
+) -> tuple[dict, float]:
+    """The report dict and the objective's fitness of one streamed summary (`bc`: the ball's
+    settings, for an objective of its flight)."""
+    f = float(objectives.score(obj, s, ball, pen, bc))
+    pens = {k: float(v) for k, v in objectives.penalties(s, ball, pen).items()} if obj.penalised else None
+    r = swing_report(s, f, pens, np.asarray(ball), pen.miss_tolerance)
+    r["objective"] = obj.name
+    if obj.extra is not None:
+        r.update(obj.extra(s, bc))
+    return r, f
+
+
+def evaluate_member(
+    prob: problem.Problem, x: np.ndarray, base: simulate.Params | None = None
+) -> tuple[simulate.Summary, dict, float]:
+    """Full report of one member (its summary, report dict and fitness)."""
+    timing, p = problem.member(prob, jnp.asarray(x), prob.default_params if base is None else base)
+    s = problem.summary_jit(prob.setup, timing, p, prob.ref)
+    r, f = summary_report(prob.objective, prob.cfg.penalty, s, simulate.ball_of(prob.setup, p), prob.cfg.ball)
+    return s, r, f

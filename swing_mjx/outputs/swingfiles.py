@@ -13,7 +13,7 @@ import numpy as np
 from .. import config
 from ..physics import outcomes, simulate
 from ..physics.ball import flight, impact
-from ..search import run
+from ..search import problem
 from . import export, plots
 
 
@@ -30,7 +30,7 @@ def skeleton_points(built, qpos: np.ndarray) -> np.ndarray:
 
 
 def write_swing(
-    out: Path, prob: run.Problem, traj: tuple[np.ndarray, ...], rep: dict, name: str = ""
+    out: Path, prob: problem.Problem, traj: tuple[np.ndarray, ...], rep: dict, name: str = ""
 ) -> list[Path]:
     """One swing's files: trajectory (.npz, .csv with units, OpenSim .mot), the model (MJCF),
     figures 6-9, the strobe and the speed-source figure."""

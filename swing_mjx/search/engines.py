@@ -22,14 +22,16 @@ from dataclasses import dataclass
 import jax
 
 from .. import config
-from . import native_search, run
+from . import native_search, problem, run
 
 
 @dataclass(frozen=True)
 class Engine:
     name: str
     describe: str
-    make_steps: Callable[[run.Problem], tuple[Callable, Callable]]  # first(key, base), step(key, st, base)
+    make_steps: Callable[
+        [problem.Problem], tuple[Callable, Callable]
+    ]  # first(key, base), step(key, st, base)
     one_process: bool  # it cannot share a population across processes
 
 
@@ -76,6 +78,6 @@ def check(name: str, command: str) -> Engine:
     return e
 
 
-def make_steps(prob: run.Problem) -> tuple[Callable, Callable]:
+def make_steps(prob: problem.Problem) -> tuple[Callable, Callable]:
     """The problem's step functions (run.make_steps's pair) on its config's engine."""
     return get(prob.cfg.optimiser.engine).make_steps(prob)

@@ -9,7 +9,7 @@ lead shoulder, wrist and Club_Distal positions, Club_Proximal's and Club_Distal'
 clubhead point's velocity and the club's centre-of-mass velocity. After the swing (every member
 past impact, or the horizon) the same measures (outcomes.sample, outcomes.radial_force) and the
 same accumulation (simulate.summary_of_rows) as the MJX search turn them into Summaries, and the
-objective scores them as run.evaluate does. The two engines' fitness then differ only by their
+objective scores them as problem.evaluate does. The two engines' fitness then differ only by their
 arithmetic (float64 here, float32 in MJX): tests/test_native_search.py.
 """
 
@@ -23,11 +23,11 @@ import jax.numpy as jnp
 import numpy as np
 
 from ..physics import controls, native, outcomes, simulate
-from . import run
+from . import problem, run
 
 
 @functools.lru_cache(maxsize=8)
-def _scorer(prob: run.Problem) -> Callable:
+def _scorer(prob: problem.Problem) -> Callable:
     """(t (T,), q_deg (P, T, 4), qd, tau, sensors (P, T, ns)) -> (fitness, penalty, Gx), jitted."""
     built, cfg = prob.setup.built, prob.cfg
     oc = outcomes.consts_from(built)
@@ -56,20 +56,20 @@ def _scorer(prob: run.Problem) -> Callable:
         prev = jnp.concatenate([mom[:1], mom[:-1]])
         radial = jax.vmap(lambda a, b, xm: outcomes.radial_force(a, b, dt, xm, oc))(mom, prev, xmat)
         rows = jnp.concatenate([t[:, None], q_deg, qd, tau, smp, radial[:, None]], axis=1)
-        return run.scored_summary(prob, simulate.summary_of_rows(rows, g, prob.ref), ball)
+        return problem.scored_summary(prob, simulate.summary_of_rows(rows, g, prob.ref), ball)
 
     return jax.jit(jax.vmap(one, in_axes=(None, 0, 0, 0, 0)))
 
 
 @functools.lru_cache(maxsize=8)
-def _sensed(prob: run.Problem):
+def _sensed(prob: problem.Problem):
     """The problem's model with the measures' sensors (native.sensed_model), compiled once."""
     return native.sensed_model(prob.setup.built, prob.cfg, frames=True)
 
 
-def evaluate(prob: run.Problem, x: np.ndarray, threads: int | None = None) -> tuple[np.ndarray, ...]:
+def evaluate(prob: problem.Problem, x: np.ndarray, threads: int | None = None) -> tuple[np.ndarray, ...]:
     """Fitness, total penalty (m/s) and Gx (m/s) of a population `x` (P, n) on the C engine (the
-    config's integrator and step, its stop rule), as run.evaluate gives them on MJX."""
+    config's integrator and step, its stop rule), as problem.evaluate gives them on MJX."""
     built, cfg = prob.setup.built, prob.cfg
     c = controls.unravel(prob.objective.controls, np.asarray(x, float))
     m = _sensed(prob)
@@ -88,7 +88,7 @@ def evaluate(prob: run.Problem, x: np.ndarray, threads: int | None = None) -> tu
     return np.asarray(f), np.asarray(pen), np.asarray(gx)
 
 
-def make_steps(prob: run.Problem, threads: int | None = None) -> tuple[Callable, Callable]:
+def make_steps(prob: problem.Problem, threads: int | None = None) -> tuple[Callable, Callable]:
     """`first(key, base)` and `step(key, state, base)` as run.make_steps gives them, with the
     population evaluated on the C engine (the shaft and geometry of the built model: `base` is
     not read)."""

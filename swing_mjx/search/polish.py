@@ -16,8 +16,8 @@ import jax.numpy as jnp
 import numpy as np
 import optax
 
-from . import run
-from .run import Problem
+from . import problem
+from .problem import Problem
 
 
 def polish(prob: Problem, x0: np.ndarray, steps: int, lr: float, log: Callable[[str], None] = print) -> dict:
@@ -27,7 +27,7 @@ def polish(prob: Problem, x0: np.ndarray, steps: int, lr: float, log: Callable[[
     lo, hi = jnp.asarray(prob.lo), jnp.asarray(prob.hi)
 
     def fitness(x):
-        f, _, _ = run.evaluate(prob, x[None, :], base)
+        f, _, _ = problem.evaluate(prob, x[None, :], base)
         return f[0]
 
     value_and_grad = jax.jit(jax.value_and_grad(fitness))

@@ -3,7 +3,7 @@
 Both sides run the full downswing with the muscle law on the model the config generates, at the
 config's time step and horizon:
 
-* MJX: `run.batch_evaluate` of the config's problem (through the CPU lowering where it is on), i.e. the scan with the muscle law, impact detection and the
+* MJX: `problem.batch_evaluate` of the config's problem (through the CPU lowering where it is on), i.e. the scan with the muscle law, impact detection and the
   speed fitness, `vmap`ped over the population and sharded over one XLA host device per core;
 * native: `mujoco.rollout` stepping the whole population one step at a time on all cores (a
   persistent thread pool), the muscle law in numpy between steps (it needs each member's joint
@@ -32,10 +32,10 @@ import numpy as np
 
 from .. import config
 from ..physics import controls, native
-from ..search import optimiser, run
+from ..search import optimiser, problem, run
 
 
-def _pop(key: jax.Array, prob: run.Problem, n: int) -> jax.Array:
+def _pop(key: jax.Array, prob: problem.Problem, n: int) -> jax.Array:
     lo, hi = jnp.asarray(prob.lo), jnp.asarray(prob.hi)
     return lo + jax.random.uniform(key, (n, lo.shape[0])) * (hi - lo)
 
@@ -62,12 +62,12 @@ def ratio(mjx: dict, c_engine: dict) -> float | None:
     return None if difference < noise else mjx["steps_per_s"] / c_engine["steps_per_s"]
 
 
-def mjx_eval(prob: run.Problem, pop: int, repeats: int = REPEATS) -> dict:
-    shard = run.population_sharding(pop)
+def mjx_eval(prob: problem.Problem, pop: int, repeats: int = REPEATS) -> dict:
+    shard = problem.population_sharding(pop)
     x = _pop(jax.random.PRNGKey(pop), prob, pop)
     if shard is not None:
         x = jax.device_put(x, shard)
-    f = jax.jit(run.batch_evaluate(prob, pop))
+    f = jax.jit(problem.batch_evaluate(prob, pop))
     base = prob.default_params
     t0 = time.perf_counter()
     jax.block_until_ready(f(x, base))
@@ -81,11 +81,11 @@ def mjx_eval(prob: run.Problem, pop: int, repeats: int = REPEATS) -> dict:
         "swings_per_s": pop / sec,
         "steps_per_s": pop * steps / sec,
         "devices": len(jax.devices()) if shard is not None else 1,
-        "lowering": run.lowered(prob.cfg.sim, pop),
+        "lowering": problem.lowered(prob.cfg.sim, pop),
     }
 
 
-def native_eval(prob: run.Problem, pop: int, repeats: int = REPEATS) -> dict:
+def native_eval(prob: problem.Problem, pop: int, repeats: int = REPEATS) -> dict:
     """The same population on the C engine (`mujoco.rollout`, all cores)."""
     x = np.asarray(_pop(jax.random.PRNGKey(pop), prob, pop))
     c = controls.unravel(prob.objective.controls, x)
@@ -108,7 +108,7 @@ def native_eval(prob: run.Problem, pop: int, repeats: int = REPEATS) -> dict:
     }
 
 
-def ga_overhead(prob: run.Problem, pop: int) -> dict:
+def ga_overhead(prob: problem.Problem, pop: int) -> dict:
     """Time of one GA ask + tell (selection, crossover, mutation, elitism) without the evaluation."""
     gp = run.ga_params(prob)
     key = jax.random.PRNGKey(0)
@@ -124,7 +124,7 @@ def ga_overhead(prob: run.Problem, pop: int) -> dict:
     return {"population": pop, **_times(lambda: jax.block_until_ready(ga_step(key, st)), 20)}
 
 
-def native_single(prob: run.Problem, n_steps: int) -> dict:
+def native_single(prob: problem.Problem, n_steps: int) -> dict:
     built = prob.setup.built
     m = built.mj
     d = mujoco.MjData(m)
@@ -144,12 +144,12 @@ jax.config.update("jax_compilation_cache_dir", sys.argv[1])
 jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
 jax.config.update("jax_persistent_cache_min_entry_size_bytes", -1)
 from swing_mjx import config
-from swing_mjx.search import run
+from swing_mjx.search import problem
 cfg = config.load(sys.argv[4] or None, json.loads(sys.argv[2]))
-prob = run.make_problem(cfg)
+prob = problem.make_problem(cfg)
 x = jax.numpy.tile(jax.numpy.asarray((prob.lo + prob.hi) / 2), (int(sys.argv[3]), 1))
 t1 = time.perf_counter()
-jax.block_until_ready(jax.jit(run.batch_evaluate(prob, x.shape[0]))(x, prob.default_params))
+jax.block_until_ready(jax.jit(problem.batch_evaluate(prob, x.shape[0]))(x, prob.default_params))
 t2 = time.perf_counter()
 import resource
 print(json.dumps({"import_build_s": t1 - t0, "compile_and_run_s": t2 - t1,
@@ -173,7 +173,7 @@ def compile_times(path: str | None, overrides: list[str], pop: int) -> dict:
     return res
 
 
-def _header(prob: run.Problem) -> dict:
+def _header(prob: problem.Problem) -> dict:
     sim = prob.cfg.sim
     return {
         "machine": {
@@ -217,7 +217,7 @@ def _horizons(cfg: config.Config, horizons: list[float], log: Callable[[str], No
     out = []
     for h in horizons:
         c2 = config.merge(cfg, {"sim": {"horizon": h}, "timing": {"onset": [0.0, 0.0, 0.0, 0.0]}})
-        r = mjx_eval(run.make_problem(c2), 256, repeats=1)
+        r = mjx_eval(problem.make_problem(c2), 256, repeats=1)
         r["horizon_s"] = h
         log(f"mjx horizon {h:.2f} s P=256: {r['seconds']:.3f} s")
         out.append(r)
@@ -238,7 +238,7 @@ def run_bench(
     `quick`, 4096); the C engine only up to `native_max` members (an accelerator's populations
     would take the host's cores minutes each)."""
     pops = pops or ([64, 256, 1024] if quick else [64, 256, 1024, 4096])
-    prob = run.make_problem(cfg)
+    prob = problem.make_problem(cfg)
     res = _header(prob)
     for p in pops:
         res["mjx"].append(mjx_eval(prob, p))

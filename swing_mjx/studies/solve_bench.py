@@ -29,7 +29,7 @@ from collections.abc import Callable
 import numpy as np
 
 from .. import config
-from ..search import engines, native_search, run
+from ..search import engines, native_search, problem, run
 
 PAPER = {
     "sim": {"dt": 0.0002, "integrator": "euler"},
@@ -64,7 +64,7 @@ def _recording(step_fns: tuple, seen: list) -> tuple[Callable, Callable]:
 def search(cfg: config.Config, engine: str, log: Callable[[str], None]) -> dict:
     """One search, timed from its start; each generation's best and the seconds to it."""
     t0 = time.time()
-    prob = run.make_problem(cfg)
+    prob = problem.make_problem(cfg)
     fns = engines.get(engine).make_steps(prob)
     seen: list = []
     res = run.optimise(prob, step_fns=_recording(fns, seen), log=lambda _s: None)
@@ -84,7 +84,7 @@ def resimulated(cfg: config.Config, xs: np.ndarray) -> np.ndarray:
     sim = cfg.sim
     rep = config.merge(cfg, {"sim": {"integrator": sim.report_integrator, "dt": sim.report_dt}})
     uniq, inv = np.unique(xs, axis=0, return_inverse=True)
-    f = native_search.evaluate(run.make_problem(rep), uniq)[0]
+    f = native_search.evaluate(problem.make_problem(rep), uniq)[0]
     return f[np.asarray(inv).ravel()]
 
 

@@ -19,7 +19,7 @@ import numpy as np
 from ... import config
 from ...outputs import plots, report
 from ...physics import shaft, simulate
-from ...search import run
+from ...search import problem
 
 
 def flex_params(cfg: config.Config, flex: str, base: simulate.Params) -> tuple[simulate.Params, float, float]:
@@ -80,11 +80,13 @@ def row(flex, cpm, fcpm, k, kind, fit, rep) -> list:
     ]
 
 
-def fixed_swing(prob: run.Problem, params: dict, x_fixed: np.ndarray) -> tuple[list, dict]:
+def fixed_swing(prob: problem.Problem, params: dict, x_fixed: np.ndarray) -> tuple[list, dict]:
     """One swing with every flexible shaft: a single vmap over the stacked shaft parameters."""
     flexes = list(params)
     stacked = jax.tree_util.tree_map(lambda *a: jnp.stack(a), *[params[f][0] for f in flexes])
-    timing, _ = run.member(prob, jnp.asarray(x_fixed), prob.default_params)  # the speed genes: timing only
+    timing, _ = problem.member(
+        prob, jnp.asarray(x_fixed), prob.default_params
+    )  # the speed genes: timing only
     batch = jax.jit(jax.vmap(simulate.summary, in_axes=(None, None, 0, None)), static_argnums=0)
     summ = batch(prob.setup, timing, stacked, prob.ref)
     rows, curves = [], {}
@@ -97,8 +99,8 @@ def fixed_swing(prob: run.Problem, params: dict, x_fixed: np.ndarray) -> tuple[l
             miss_tolerance=prob.cfg.penalty.miss_tolerance,
         )
         rows.append(row(f, cpm, fcpm, np.asarray(params[f][0].stiffness), "fixed", np.nan, rep))
-        t_i, p_i = run.member(prob, jnp.asarray(x_fixed), params[f][0])
-        tr, _, _ = run.trajectory_jit(prob.setup, t_i, p_i)
+        t_i, p_i = problem.member(prob, jnp.asarray(x_fixed), params[f][0])
+        tr, _, _ = problem.trajectory_jit(prob.setup, t_i, p_i)
         curves[f] = (np.asarray(tr), rep["impact_time_s"])
     return rows, curves
 

@@ -34,8 +34,8 @@ import numpy as np
 import tomllib
 
 from ... import config
-from ...measures import readings
 from ...physics import geometry, model, muscles, simulate
+from .. import readings
 
 TRACED_KEYS = ("timing.tm_scale", "timing.omega_scale")
 TRACED_SECTIONS = ("muscles", "shaft", "geometry")

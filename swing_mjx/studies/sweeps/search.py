@@ -3,22 +3,23 @@
 A group of points (points.py) differs only in traced settings, so the strategy (`optimiser.strategy`,
 strategies.py) runs for all of them at once. Its `ask` and `tell` are `vmap`ped over the points,
 and the points' populations are flattened into one batch of R x P members, each with its own point's
-`simulate.Params`, for one jit-compiled evaluation (`run.evaluate_members`). That batch is sharded
+`simulate.Params`, for one jit-compiled evaluation (`problem.evaluate_members`). That batch is sharded
 over the host's devices and goes through the CPU lowering as a single population would
-(`run.population_sharding`, `run.lowered`).
+(`problem.population_sharding`, `problem.lowered`).
 
 Every point draws the same random numbers (common random numbers): point i's search is the one it
 would run alone with the same seed. The differences between points are then the settings' and not
 the draws', and a point's result does not depend on which other points share its group.
 
-The group stops when every point has met the plateau rule (`run.plateau`), or at the generation
+The group stops when every point has met the plateau rule (`stopping.plateau`), or at the generation
 ceiling. Its state and history are checkpointed every `optimiser.checkpoint_every` generations, so a
 killed sweep resumes inside a group as well as between groups. SIGTERM or SIGINT ends the search
-after the generation in hand, checkpointed (`run.Interrupted`), as for `optimise`.
+after the generation in hand, checkpointed (`runtime.Interrupted`), as for `optimise`.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import time
 from collections.abc import Callable
@@ -28,16 +29,16 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ... import config
+from ... import config, runtime
 from ...physics import lowering, simulate
-from ...search import run, strategies
+from ...search import checkpoints, problem, stopping, strategies
 
 
-class SweepCheckpointError(run.CheckpointError):
+class SweepCheckpointError(checkpoints.CheckpointError):
     """A group checkpoint that does not belong to this sweep; the message is one line."""
 
 
-def make_step(prob: run.Problem, n_points: int) -> tuple[Callable, Callable, Callable]:
+def make_step(prob: problem.Problem, n_points: int) -> tuple[Callable, Callable, Callable]:
     """(init, evaluate_tell, ask) for `n_points` points of `prob`'s group; `evaluate_tell` is
     the one compiled evaluation (its cache size is the group's compile count)."""
     opt = prob.cfg.optimiser
@@ -45,15 +46,15 @@ def make_step(prob: run.Problem, n_points: int) -> tuple[Callable, Callable, Cal
     strat = strategies.get(opt.strategy)
     gp = strat.make_params(opt, prob.lo, prob.hi)
     members = n_points * pop
-    sh = run.population_sharding(members, opt.devices)
+    sh = problem.population_sharding(members, opt.devices)
     rep = None if sh is None else jax.sharding.NamedSharding(sh.mesh, jax.sharding.PartitionSpec())
 
     def scored(x, base):
         if sh is not None:
             x = jax.lax.with_sharding_constraint(x, sh)
-        return run.evaluate_members(prob, x, base)
+        return problem.evaluate_members(prob, x, base)
 
-    scored = lowering.rewrite(scored) if run.lowered(prob.cfg.sim, members, opt.devices) else scored
+    scored = lowering.rewrite(scored) if problem.lowered(prob.cfg.sim, members, opt.devices) else scored
 
     @functools.partial(jax.jit, out_shardings=rep)
     def evaluate_tell(st, x, base):
@@ -73,49 +74,33 @@ def make_step(prob: run.Problem, n_points: int) -> tuple[Callable, Callable, Cal
 
 
 def _save(path: Path, state, hist: np.ndarray, cfg: config.Config, labels: list[str]) -> None:
-    leaves = jax.tree_util.tree_leaves(state)
-
-    def w(tmp: Path) -> None:
-        with open(tmp, "wb") as f:
-            np.savez(
-                f,
-                hist=hist,
-                config=np.asarray(config.to_toml(cfg)),
-                labels=np.asarray(labels),
-                **{f"leaf{i}": np.asarray(a) for i, a in enumerate(leaves)},
-            )
-
-    run.write_atomic(path, w)
+    """The group's checkpoint, in the one format (checkpoints.py), with its points' labels."""
+    checkpoints.save(path, state, hist, cfg, labels=np.asarray(labels))
 
 
 def _load(path: Path, template, cfg: config.Config, labels: list[str]) -> tuple:
-    """The state and history saved at `path`, checked against this group's config and points."""
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            saved_cfg, saved_labels, hist = str(z["config"]), list(z["labels"]), z["hist"]
-            leaves = [z[f"leaf{i}"] for i in range(len(jax.tree_util.tree_leaves(template)))]
-    except Exception as e:  # truncated or damaged
-        raise SweepCheckpointError(
-            f"sweep checkpoint '{path}': unreadable ({type(e).__name__}: {e})"
-        ) from None
-    differ = [k for k in config.diff(config.loads(saved_cfg), cfg) if k not in run.RESUMABLE_KEYS]
-    if differ or saved_labels != labels:
+    """The state and history saved at `path`, checked against this group's config (the one resume
+    rule, checkpoints.resume_differences) and points."""
+    names = [f.name for f in dataclasses.fields(template)]
+    a, saved = checkpoints.read(path, [*names, "labels"], SweepCheckpointError, "sweep checkpoint")
+    differ = checkpoints.resume_differences(saved, cfg)
+    if differ or list(a["labels"]) != labels:
         why = f"{', '.join(differ)} differ" if differ else "its points differ"
         raise SweepCheckpointError(f"sweep checkpoint '{path}': saved under another sweep ({why})")
-    shapes = [a.shape for a in jax.tree_util.tree_leaves(template)]
-    if [a.shape for a in leaves] != shapes:
+    if any(a[k].shape != getattr(template, k).shape for k in names):
         raise SweepCheckpointError(f"sweep checkpoint '{path}': its state has other shapes than this group's")
-    treedef = jax.tree_util.tree_structure(template)
-    return jax.tree_util.tree_unflatten(treedef, [jnp.asarray(a) for a in leaves]), hist
+    return type(template)(**{k: jnp.asarray(a[k]) for k in names}), a["hist"]
 
 
 def _converged(hist: np.ndarray, opt: config.Optimiser) -> bool:
     """Every point meets the plateau rule (hist: generations x points of the best fitness)."""
-    return all(run.plateau([[0.0, b] for b in hist[:, i]], opt) is not None for i in range(hist.shape[1]))
+    return all(
+        stopping.plateau([[0.0, b] for b in hist[:, i]], opt) is not None for i in range(hist.shape[1])
+    )
 
 
 def optimise_group(
-    prob: run.Problem,
+    prob: problem.Problem,
     bases: simulate.Params,
     labels: list[str],
     ckpt: Path | None = None,
@@ -136,7 +121,7 @@ def optimise_group(
         log(f"  resuming the group's search at generation {g0}")
     t0 = time.time()
     stopped = g0 > 0 and _converged(hist, opt)
-    with run.Signals(ckpt is not None) as sig:
+    with runtime.Signals(ckpt is not None) as sig:
         for g in range(g0, gens + 1):
             if stopped:
                 break
@@ -155,7 +140,7 @@ def optimise_group(
             if ckpt is not None and (g % int(opt.checkpoint_every) == 0 or g == gens or stopped or halt):
                 _save(ckpt, st, hist, prob.cfg, labels)
             if halt:
-                raise run.Interrupted(g, sig.got, ckpt)
+                raise runtime.Interrupted(g, sig.got, ckpt)
     return {
         "best_x": np.asarray(st.best_x),
         "best_f": np.asarray(st.best_f),

@@ -27,11 +27,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ... import config, distributed, rundir
-from ...measures import analysis
-from ...outputs import pages
+from ... import config, distributed, rundir, runtime
+from ...outputs import analysis, pages, report
 from ...physics import model
-from ...search import run
+from ...search import checkpoints, problem
 from . import flexes, points, search, table
 
 
@@ -82,16 +81,16 @@ def _finished(out: Path | None, i: int, label: str) -> dict | None:
 
 def check_resumable(out: Path, cfg: config.Config) -> None:
     """`--resume`: the directory's saved sweep is this (prepared) one, but for the keys a resumed
-    run may change (run.RESUMABLE_KEYS)."""
+    run may change (checkpoints.resume_differences)."""
     saved = out / "config.toml"
     if saved.is_file():
-        differ = [k for k in config.diff(config.load(saved), cfg) if k not in run.RESUMABLE_KEYS]
+        differ = checkpoints.resume_differences(config.load(saved), cfg)
         if differ:
             raise SweepError(f"--resume: '{saved}' is another sweep ({', '.join(differ[:3])} differ)")
 
 
 def _search(k: int, g: points.Group, cfgs: list, labels: list, out: Path | None, log) -> dict:
-    prob = run.make_problem(g.cfg)
+    prob = problem.make_problem(g.cfg)
     bases = points.stack(
         [points.params_of(cfgs[i], model.build(cfgs[i]), g.geometry_traced) for i in g.members]
     )
@@ -105,7 +104,7 @@ def _search(k: int, g: points.Group, cfgs: list, labels: list, out: Path | None,
 
 def _report(i: int, k: int, point: dict, cfg: config.Config, res: dict, j: int, log) -> dict:
     """Point `i`'s result: its optimum (member `j` of its group's search) re-simulated on the C engine."""
-    prob = run.make_problem(cfg)
+    prob = problem.make_problem(cfg)
     rep, _ = analysis.analyse(prob, res["best_x"][j], log=log)
     return {
         "point": i,
@@ -123,7 +122,7 @@ def _report(i: int, k: int, point: dict, cfg: config.Config, res: dict, j: int, 
 
 def _save_point(out: Path, i: int, result: dict, cfg: config.Config) -> None:
     _point_path(out, i, "toml").write_text(config.to_toml(cfg))
-    run.save_json(_point_path(out, i, "json"), result)
+    report.save_json(_point_path(out, i, "json"), result)
 
 
 def _point_line(i: int, label: str, r: dict) -> str:
@@ -188,12 +187,12 @@ def run_sweep(
         (out / "config.toml").write_text(config.to_toml(cfg))
     try:
         results, compiles = _run_groups(plist, cfgs, grps, out, writer, log)
-    except run.Interrupted as e:
+    except runtime.Interrupted as e:
         log(
             f"swing-mjx: stopped by {e.signame} after generation {e.gen}, checkpoint in {e.checkpoint}: "
             "continue with the same command and --resume"
         )
-        return run.EXIT_INTERRUPTED
+        return runtime.EXIT_INTERRUPTED
     if not writer:
         return 0
     log(f"compiles: {compiles} search evaluation(s) compiled for {len(grps)} group(s)")
@@ -224,7 +223,7 @@ def _flex_extras(out: Path, cfg: config.Config, plist, cfgs, results) -> list[Pa
     flexible = [i for i, c in enumerate(cfgs) if not points.rigid(c)]
     if not flexible:
         return []
-    prob = run.make_problem(cfgs[flexible[0]])
+    prob = problem.make_problem(cfgs[flexible[0]])
     params = {
         cfgs[i].shaft.flex: flexes.flex_params(cfg, cfgs[i].shaft.flex, prob.default_params) for i in flexible
     }

@@ -23,9 +23,10 @@ import jax.numpy as jnp
 import numpy as np
 
 from .. import config
+from ..measures import checks, contributions
+from ..outputs import report
 from ..physics import controls, model, native, simulate
-from ..search import optimiser, run
-from . import checks, contributions
+from ..search import optimiser, problem, run
 
 
 @dataclass(frozen=True)
@@ -86,7 +87,7 @@ def stack(geoms: list[simulate.GeometryParams]) -> simulate.GeometryParams:
 
 
 def optimise_readings(
-    prob: run.Problem,
+    prob: problem.Problem,
     geo: simulate.GeometryParams,
     pop: int,
     generations: int,
@@ -102,7 +103,7 @@ def optimise_readings(
 
     @jax.jit
     def evaluate_tell(st, x, b):
-        f, _, _ = jax.vmap(functools.partial(run.evaluate, prob))(x, b)
+        f, _, _ = jax.vmap(functools.partial(problem.evaluate, prob))(x, b)
         return jax.vmap(optimiser.tell)(st, x, f)
 
     init = jax.jit(jax.vmap(lambda k: optimiser.init(k, gp, pop)))
@@ -123,21 +124,21 @@ def optimise_readings(
 
 
 def results(
-    prob: run.Problem,
+    prob: problem.Problem,
     geo: simulate.GeometryParams,
     best_x: np.ndarray,
     reading_cfgs: list[config.Config],
     builts: list[model.Built],
 ) -> list[dict]:
     """A `best.json`-style result (variables, report with the speed split) per reading's best."""
-    timing, p = run.member(prob, jnp.asarray(best_x), prob.default_params)
+    timing, p = problem.member(prob, jnp.asarray(best_x), prob.default_params)
     p = dataclasses.replace(p, geometry=geo)
     batch = jax.jit(jax.vmap(simulate.summary, in_axes=(None, 0, 0, None)), static_argnums=0)
     s = batch(prob.setup, timing, p, prob.ref)
     out = []
     for r, (c, b) in enumerate(zip(reading_cfgs, builts)):
         sr = jax.tree_util.tree_map(lambda a: a[r], s)
-        rep, f = run.summary_report(prob.objective, c.penalty, sr, jnp.asarray(b.ball), c.ball)
+        rep, f = report.summary_report(prob.objective, c.penalty, sr, jnp.asarray(b.ball), c.ball)
         genes = controls.unravel(prob.objective.controls, np.asarray(best_x[r]))
         rows, qpos, qvel = native.trajectory(b, c, genes, prob.setup.n_steps)
         rep.update(contributions.report(b, rows, qpos, qvel, rep["impact_time_s"]))

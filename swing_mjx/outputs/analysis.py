@@ -13,13 +13,13 @@ import jax.numpy as jnp
 import numpy as np
 
 from .. import config
-from ..outputs import report
+from ..measures import checks, contributions
 from ..physics import controls, model, native, simulate
-from ..search import run
-from . import checks, contributions
+from ..search import problem
+from . import report
 
 
-def config_member(prob: run.Problem) -> np.ndarray:
+def config_member(prob: problem.Problem) -> np.ndarray:
     """The config's own member: its [timing] value of each of the objective's genes."""
     c = controls.from_config(prob.objective.controls, prob.cfg.timing)
     return np.asarray(controls.ravel(c, xp=np))
@@ -28,17 +28,19 @@ def config_member(prob: run.Problem) -> np.ndarray:
 rows_summary = jax.jit(simulate.summary_of_rows)
 
 
-def native_swing(prob: run.Problem, genes, rcfg: config.Config, rb: model.Built) -> tuple[dict, float, tuple]:
+def native_swing(
+    prob: problem.Problem, genes, rcfg: config.Config, rb: model.Built
+) -> tuple[dict, float, tuple]:
     """One member on MuJoCo's C engine with the model `rb` of config `rcfg`: its report, fitness
     and (rows, qpos, qvel)."""
     rows, qpos, qvel = native.trajectory(rb, rcfg, genes, rcfg.sim.n_steps)
     s = rows_summary(rows, simulate.GeometryParams.from_built(rb), prob.ref)
-    rep, f = run.summary_report(prob.objective, prob.cfg.penalty, s, jnp.asarray(rb.ball), prob.cfg.ball)
+    rep, f = report.summary_report(prob.objective, prob.cfg.penalty, s, jnp.asarray(rb.ball), prob.cfg.ball)
     return rep, f, (rows, qpos, qvel)
 
 
 def analyse(
-    prob: run.Problem,
+    prob: problem.Problem,
     x: np.ndarray,
     search_f: float | None = None,
     log: Callable[[str], None] = lambda s: None,

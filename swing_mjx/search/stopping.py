@@ -1,0 +1,57 @@
+"""When a search stops: its budget, the plateau rule (no gain above a tolerance over N generations)
+or the strategy's own convergence tests (Hansen's for CMA-ES, the population's spread for the GA),
+and the line that says which."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import jax
+import numpy as np
+
+from .. import config
+from . import problem, strategies
+
+
+def stop_test(prob: problem.Problem) -> Callable[[Any], str | None]:
+    """The name of the first of the strategy's own convergence tests (`strategies.Strategy.stops`)
+    that holds for a state, or None."""
+    opt = prob.cfg.optimiser
+    strat = strategies.get(opt.strategy)
+    gp = strat.make_params(opt, prob.lo, prob.hi)
+    fired = jax.jit(lambda st: strat.stops(st, gp))
+
+    def first(state) -> str | None:
+        hits = np.asarray(fired(state))
+        return strat.tests[int(np.argmax(hits))] if hits.any() else None
+
+    return first
+
+
+def stopped_by(prob: problem.Problem, test: Callable, state, hist: list) -> str | None:
+    """What ends the run after this generation: the strategy's own test, else the plateau rule."""
+    return test(state) or ("plateau" if plateau(hist, prob.cfg.optimiser) is not None else None)
+
+
+def stop_line(name: str, g: int, gens: int, hist: list, opt: config.Optimiser) -> str:
+    if name == "plateau":
+        return plateau_line(g, gens, plateau(hist, opt), opt)
+    return f"converged: the strategy's test {name} holds (strategies.py): stopping after generation {g} of {gens}"
+
+
+def plateau(hist: list[list[float]], opt: config.Optimiser) -> float | None:
+    """The best's gain over the last `plateau_generations` generations where that is no more than
+    `plateau_tolerance` (the search has converged), else None (the rule is off or not yet met)."""
+    n = int(opt.plateau_generations)
+    if n <= 0 or len(hist) <= n:
+        return None
+    gain = hist[-1][1] - hist[-1 - n][1]
+    return gain if gain <= opt.plateau_tolerance else None
+
+
+def plateau_line(g: int, gens: int, gain: float, opt: config.Optimiser) -> str:
+    return (
+        f"converged: the best gained {gain:.4g} over the last {opt.plateau_generations} generations "
+        f"(optimiser.plateau_tolerance {opt.plateau_tolerance:g}): stopping after generation {g} of {gens}"
+    )
