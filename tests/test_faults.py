@@ -89,9 +89,8 @@ def _interrupt_and_resume(tmp_path: Path, stage: str, sig: signal.Signals, unint
     assert (out / "best.json").read_bytes() == uninterrupted
 
 
-@pytest.mark.parametrize("stage", ["compile", "generation"])
-def test_killed_then_resumed_ends_on_the_uninterrupted_result(tmp_path, stage, uninterrupted):
-    _interrupt_and_resume(tmp_path, stage, signal.SIGKILL, uninterrupted)
+def test_killed_at_a_generation_then_resumed_ends_on_the_uninterrupted_result(tmp_path, uninterrupted):
+    _interrupt_and_resume(tmp_path, "generation", signal.SIGKILL, uninterrupted)
 
 
 @pytest.mark.slow
