@@ -226,14 +226,12 @@ def _check_search(cfg, args: argparse.Namespace) -> None:
             )
 
 
-def _checked(args: argparse.Namespace):
-    """The validated config of a command, and its run directory claimed (locked) where it has one."""
+def _checked(args: argparse.Namespace, cfg):
+    """The command's config (`cfg`, loaded and checked by `_input_error`) made ready for its search,
+    and its run directory claimed (locked) where it has one."""
     from . import config, distributed, rundir
-    from .physics import geometry
     from .search import checkpoints
 
-    cfg = config.load(args.config, args.set)
-    geometry.derive(cfg.geometry, cfg.segments, cfg.initial.q_deg)
     if args.cmd == "validate":
         cfg = config.merge(cfg, {"optimiser": {"objective": "validate"}})
     _check_search(cfg, args)
@@ -314,10 +312,11 @@ def _bench(args, cfg) -> int:
     return 0
 
 
-def _input_error(args: argparse.Namespace) -> str | None:
+def _input_error(args: argparse.Namespace) -> tuple[str | None, object]:
     """An error in the arguments or in the config file alone, found before JAX and MuJoCo load: a
     run-directory flag without `--out`, the config's keys and values (and the geometry they give),
-    and a finished-run command pointed at a run that has not finished. None when there is none."""
+    and a finished-run command pointed at a run that has not finished. (The error or None, the
+    command's config where it has one: loaded once, here.)"""
     from . import config, rundir
     from .physics import geometry
 
@@ -325,29 +324,29 @@ def _input_error(args: argparse.Namespace) -> str | None:
         flags = (("--resume", "resume"), ("--force", "force"), ("--continue", "cont"))
         used = [flag for flag, on in flags if getattr(args, on, False)]
         if used:
-            return f"{used[0]} needs --out (the run directory it acts on)"
+            return f"{used[0]} needs --out (the run directory it acts on)", None
     if args.cmd in ("plot", "report", "page", "animate"):
-        return rundir.unfinished(args.run_dir)
+        return rundir.unfinished(args.run_dir), None
     if not hasattr(args, "set"):
-        return None
+        return None, None
     try:
         cfg = config.load(args.config, args.set)
         geometry.derive(cfg.geometry, cfg.segments, cfg.initial.q_deg)
     except (config.ConfigError, geometry.GeometryError) as e:
-        return str(e)
-    return None
+        return str(e), None
+    return None, cfg
 
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    problem = _input_error(args)
+    problem, loaded = _input_error(args)
     if problem is not None:
         print(f"swing-mjx: error: {problem}", file=sys.stderr)
         return 2
     if args.cmd == "config":  # every key, its value, unit and source; no engine needed
         from . import config
 
-        print(config.to_toml(config.load(args.config, args.set)))
+        print(config.to_toml(loaded))
         return 0
     runtime.host_devices()
     runtime.compilation_cache()
@@ -374,7 +373,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     error = None
     try:
-        cfg, lock = _checked(args)  # the lock is held until main returns
+        cfg, lock = _checked(args, loaded)  # the lock is held until main returns
         if args.cmd == "export-model":
             return commands.export_model(cfg, args.out, args.force)
     except errors as e:

@@ -27,7 +27,7 @@ def simulate_one(cfg: config.Config, out: Path | None, as_json: bool, argv: list
         with runtime.Signals(out is not None, writing=0):
             _simulate_into(cfg, out, as_json, argv)
     except runtime.Interrupted as e:
-        again = " ".join(a for a in (argv or ["swing-mjx", "simulate"]) if a != "--force") + " --force"
+        again = rundir.again(argv or ["swing-mjx", "simulate"], "--force")
         _log(f"swing-mjx: stopped by {e.signame}; {out}/ is not finished: run it again with `{again}`")
         return runtime.EXIT_INTERRUPTED
     return 0
@@ -75,9 +75,8 @@ def _save_optimum(out: Path, prob: problem.Problem, res: dict, result: dict, tra
 
 
 def _again(argv: list[str] | None) -> str:
-    """The command line that continues this run: `--resume` in place of `--force`/`--continue`."""
-    again = " ".join(a for a in (argv or ["swing-mjx", "optimise"]) if a not in ("--force", "--continue"))
-    return again + ("" if "--resume" in again.split() else " --resume")
+    """The command line that continues this run."""
+    return rundir.again(argv or ["swing-mjx", "optimise"])
 
 
 def _continue_line(e: runtime.Interrupted, out: Path | None, argv: list[str] | None) -> str:

@@ -29,6 +29,7 @@ from . import config
 
 LOCK = ".lock"
 FINISHED = ("best.json", "summary.json", "sweep.csv")  # the file a run writes last, by kind
+CHECKPOINT = "checkpoint.npz"  # a run's checkpoint (search/checkpoints.py writes it)
 PACKAGES = ("swing-mjx", "jax", "jaxlib", "mujoco", "mujoco-mjx", "numpy", "scipy", "optax", "matplotlib")
 
 
@@ -195,16 +196,23 @@ def record(out: Path, cfg: config.Config, argv: list[str] | None = None) -> None
     os.replace(tmp, path)
 
 
+def again(command: list[str], flag: str = "--resume") -> str:
+    """A command line run again with `flag` (`--resume` to continue it, `--force` to start it
+    afresh) in place of `--force`/`--continue`; a `--resume` it has stays where it is."""
+    words = [str(w) for w in command if w not in ("--force", "--continue")]
+    return " ".join(words + ([] if flag in words else [flag]))
+
+
 def resume_command(out: Path) -> str:
-    """The command that continues the run in `out`: its last recorded command line with `--resume`
-    in place of `--force`/`--continue` (from `provenance.json`), else `optimise` of its saved config."""
+    """The command that continues the run in `out`: its last recorded command line (from
+    `provenance.json`) with `--resume`, else `optimise` of its saved config."""
     try:
-        command = json.loads((out / "provenance.json").read_text())["runs"][-1]["command"]
-        words = [str(w) for w in command if w not in ("--force", "--continue", "--resume")]
-        words[0] = "swing-mjx"
+        command = [str(w) for w in json.loads((out / "provenance.json").read_text())["runs"][-1]["command"]]
+        command[0] = "swing-mjx"
+        command = [w for w in command if w != "--resume"]  # --resume goes last
     except (OSError, ValueError, KeyError, IndexError, TypeError):
-        words = ["swing-mjx", "optimise", str(out / "config.toml"), "--out", str(out)]
-    return " ".join(words + ["--resume"])
+        command = ["swing-mjx", "optimise", str(out / "config.toml"), "--out", str(out)]
+    return again(command)
 
 
 def unfinished(out: Path) -> str | None:
@@ -213,7 +221,7 @@ def unfinished(out: Path) -> str | None:
     which the reader itself names)."""
     if not (out / "config.toml").is_file() or any((out / f).is_file() for f in FINISHED):
         return None
-    if (out / "checkpoint.npz").is_file():
+    if (out / CHECKPOINT).is_file():
         return f"'{out}': not a finished run (a checkpoint, no best.json): continue it with `{resume_command(out)}`"
     return None
 

@@ -8,7 +8,7 @@ import math
 from pathlib import Path
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from swing_mjx import config
@@ -17,7 +17,7 @@ from swing_mjx.measures import kinematics
 KEYS = sorted(
     f"{name}.{key}" for name, sec in config.sections(config.Config()).items() for key in config.keys(sec)
 )
-FUZZ = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+FUZZ = settings(max_examples=150, deadline=None)
 
 toml_scalars = st.one_of(
     st.integers(-(10**6), 10**6).map(str),

@@ -26,7 +26,7 @@ from . import problem, strategies
 HIST_COLS = ("generation", "best", "mean", "worst", "best_penalty", "best_gx", "elapsed_s")
 
 
-CHECKPOINT = "checkpoint.npz"
+CHECKPOINT = rundir.CHECKPOINT
 
 
 class CheckpointError(config.OneLineError):
@@ -138,9 +138,7 @@ def placed(prob: problem.Problem, state):
     `init` gives it, replicated over the devices the population is sharded on. So a resumed run
     compiles its evaluation once, as a fresh run does, not again on the second generation."""
     opt = prob.cfg.optimiser
-    strat = strategies.get(opt.strategy)
-    gp = strat.make_params(opt, prob.lo, prob.hi)
-    fresh = jax.eval_shape(lambda key: strat.init(key, gp, int(opt.population)), jax.random.PRNGKey(0))
+    fresh = strategies.get(opt.strategy).abstract_state(opt, len(prob.lo))
     sh = problem.population_sharding(int(opt.population), opt.devices)
     if sh is None:
         return jax.tree.map(lambda value, like: jnp.asarray(value, like.dtype), state, fresh)

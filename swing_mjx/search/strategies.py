@@ -38,11 +38,15 @@ class Strategy:
     tests: tuple[str, ...]  # the names of `stops`'s tests
     stops: Callable  # (state, params) -> bool (len(tests),)
 
-    def shapes(self, opt: config.Optimiser, n: int) -> dict[str, tuple]:
-        """Every state field's shape for `opt`'s population of `n` variables, read off the
-        strategy's own `init` (traced, not run)."""
+    def abstract_state(self, opt: config.Optimiser, n: int):
+        """A fresh state's fields (shapes and dtypes) for `opt`'s population of `n` variables, read
+        off the strategy's own `init` (traced, not run)."""
         gp = self.make_params(opt, np.zeros(n), np.ones(n))
-        state = jax.eval_shape(lambda key: self.init(key, gp, int(opt.population)), jax.random.PRNGKey(0))
+        return jax.eval_shape(lambda key: self.init(key, gp, int(opt.population)), jax.random.PRNGKey(0))
+
+    def shapes(self, opt: config.Optimiser, n: int) -> dict[str, tuple]:
+        """Every state field's shape for `opt`'s population of `n` variables."""
+        state = self.abstract_state(opt, n)
         return {f.name: tuple(getattr(state, f.name).shape) for f in dataclasses.fields(state)}
 
 
