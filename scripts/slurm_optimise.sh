@@ -22,4 +22,4 @@ cd "${SLURM_SUBMIT_DIR:-.}"
 # on CPU nodes: one XLA device per core of each task (the CLI sets this itself when it is unset)
 export XLA_FLAGS="--xla_force_host_platform_device_count=${SLURM_CPUS_PER_TASK:-1}"
 srun .venv/bin/swing-mjx optimise "$CONFIG" --out "$OUT" --continue --distributed \
-    --set optimiser.population=2048
+    --set 'optimiser.engine="mjx"' --set optimiser.population=2048

@@ -207,9 +207,12 @@ class Shaft:
 
 @dataclass(frozen=True)
 class Sim:
-    dt: float = _f(0.0005, "s", _pos)  # the search's step, chosen by ranking (docs/step_ranking.md)
+    # the search's step (integrator at dt), chosen by ranking (docs/step_ranking.md): on the driver's
+    # address RK4 at 0.5 ms ranks the members as the report does; Euler at 0.5 ms, faster, gives up
+    # 3.35 m/s near the optimum
+    dt: float = _f(0.0005, "s", _pos)
     horizon: float = _f(0.40, "s", _pos)
-    integrator: str = _f("euler", "euler/rk4/implicitfast", _one_of("euler", "rk4", "implicitfast"))
+    integrator: str = _f("rk4", "euler/rk4/implicitfast", _one_of("euler", "rk4", "implicitfast"))
     gravity: float = _f(9.81, "m/s^2", _nonneg)
     # stop stepping once every member of a batch is past impact (and past the golfer reference's end)
     stop_at_impact: bool = _f(True, "true/false")
@@ -314,7 +317,8 @@ class Ball:
 class Optimiser:
     objective: str = _f("speed", "a name in objectives.OBJECTIVES")
     strategy: str = _f("ga", "a name in strategies.STRATEGIES")
-    engine: str = _f("mjx", "a name in engines.ENGINES")
+    # the C engine by default: MJX compiles RK4 for a minute or more on a CPU (engines.py)
+    engine: str = _f("native", "a name in engines.ENGINES")
     cma_sigma0: float = _f(0.3, "fraction of each variable's range (cmaes, restarts)", lambda v: 0 < v <= 1)
     # Hansen's TolX and TolFun (cmaes.py): a CMA-ES search has converged below these
     cma_tol_x: float = _f(1e-5, "fraction of each variable's range (cmaes, restarts)", _pos)

@@ -14,10 +14,22 @@ import pytest  # noqa: E402
 from swing_mjx import config
 from swing_mjx.physics import controls, model, simulate
 
+# the search's default step is RK4, which MJX compiles in about 90 s on a 2-core CPU against 10 s for
+# Euler; the tests that step MJX step the default problem at Euler (the same model and measures),
+# and tests/test_native_search.py checks MJX's RK4 against the C engine's
+MJX_STEP = {"sim": {"integrator": "euler"}}
+
 
 @pytest.fixture(scope="session")
-def cfg():
+def paper_cfg():
+    """configs/paper.toml as it is: the default problem at its own search step."""
     return config.load("configs/paper.toml")
+
+
+@pytest.fixture(scope="session")
+def cfg(paper_cfg):
+    """The default problem at Euler's step (MJX_STEP), for the tests that step it on MJX."""
+    return config.merge(paper_cfg, MJX_STEP)
 
 
 @pytest.fixture(scope="session")
@@ -46,6 +58,8 @@ def timing(cfg):
 TINY = [
     "sim.horizon=0.3",
     "sim.dt=0.0005",
+    'sim.integrator="euler"',
+    'optimiser.engine="mjx"',
     "optimiser.population=8",
     "optimiser.generations=4",
     "optimiser.checkpoint_every=2",

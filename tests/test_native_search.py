@@ -110,13 +110,13 @@ def test_engine_registry_and_one_line_for_bad_engines(capsys):
     with pytest.raises(config.ConfigError, match="optimiser.engine: 'cuda' is not one of mjx, native"):
         engines.get("cuda")
     sets = sum([["--set", s] for s in TINY], [])
-    for cmd, engine, words in (
-        ("optimise", "cuda", "is not one of mjx, native"),
-        ("sweep", "native", "a sweep's points share one MJX search"),
-    ):
-        rc = cli.main([cmd, "configs/quick.toml", "--set", f'optimiser.engine="{engine}"'] + sets)
+    for cmd in ("optimise", "sweep"):
+        rc = cli.main([cmd, "configs/quick.toml"] + sets + ["--set", 'optimiser.engine="cuda"'])
         err = capsys.readouterr().err.strip().splitlines()
-        assert rc == 2 and len(err) == 1 and "optimiser.engine" in err[0] and words in err[0]
+        assert rc == 2 and len(err) == 1 and "optimiser.engine: 'cuda' is not one of mjx, native" in err[0]
+    # a sweep's points share one MJX search, whatever engine optimise is set to
+    assert [engines.check(name, "sweep").name for name in engines.ENGINES] == ["mjx", "mjx"]
+    assert engines.check("native", "optimise").name == "native"
 
 
 def test_optimise_on_the_c_engine_gives_the_mjx_search(tiny_cli_run, tmp_path, capsys):

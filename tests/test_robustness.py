@@ -32,9 +32,7 @@ def test_a_diverging_search_is_said_with_its_key(capsys):
     r = json.loads(out)
     assert rc == 0 and r["status"] == "impact"
     assert r["search"]["status"] == "diverged" and r["search"]["dt_s"] == 0.02
-    assert report.headline(r).startswith(
-        "WARNING: the search's swing (euler, dt 20 ms) diverged: make sim.dt"
-    )
+    assert report.headline(r).startswith("WARNING: the search's swing (rk4, dt 20 ms) diverged: make sim.dt")
 
 
 def test_the_search_line_says_how_far_a_search_swing_missed():

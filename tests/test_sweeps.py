@@ -21,7 +21,14 @@ from swing_mjx.physics import model
 from swing_mjx.search import problem
 from swing_mjx.studies.sweeps import points, search, study, sweepdir
 
-TINY = ["sim.horizon=0.3", "sim.dt=0.0005", "sweep.population=8", "optimiser.checkpoint_every=1"]
+# Euler's step: MJX compiles it in seconds, RK4 (the default) in a minute or more (conftest.MJX_STEP)
+TINY = [
+    "sim.horizon=0.3",
+    "sim.dt=0.0005",
+    'sim.integrator="euler"',
+    "sweep.population=8",
+    "optimiser.checkpoint_every=1",
+]
 GRID = 'sweep.grid=["timing.tm_scale=0.9,1.1", "shaft.flex=R,X"]'
 
 
@@ -128,7 +135,11 @@ def swept(tmp_path_factory):
 
 def test_two_traced_keys_compile_the_search_once(swept):
     out, lines = swept
-    assert "sweep: 4 points in 1 group(s) of traced settings, one compiled search each (4 points)" in lines
+    # on MJX, whatever engine optimise runs on (the default's, the C engine)
+    assert (
+        "sweep: 4 points in 1 group(s) of traced settings, one compiled search each (4 points), "
+        "on MJX (optimiser.engine 'native' is for optimise)"
+    ) in lines
     assert "compiles: 1 search evaluation(s) compiled for 1 group(s)" in lines
 
 

@@ -10,7 +10,9 @@ from swing_mjx.search import problem
 
 
 def test_true_controls_fit_the_synthetic_golfer_and_perturbed_ones_do_not():
-    cfg = config.load("configs/validate.toml")
+    from conftest import MJX_STEP
+
+    cfg = config.merge(config.load("configs/validate.toml"), MJX_STEP)
     prob = problem.make_problem(cfg)
     g = prob.golfer
     assert np.all(g.r2 > 0.99)

@@ -4,8 +4,8 @@ Usage: python earn.py RUNS.jsonl [...] [--polish-generations 80] [--out PATH] [-
 
 Every search line of the given files (restart_seeds.py's or seed_curves.py's: one JSON object per
 search with its `genes`; a GA's run as a line with its `genes`, `population` and `generations_run`)
-is a candidate. All candidates are evaluated again at the search's step
-(`STEP`: RK4 at 1 ms on the C engine), the best is polished by a local CMA-ES (16 members, 2 % of
+is a candidate. All candidates are evaluated again at the config's own search step
+(`sim.integrator` at `sim.dt`) on the C engine, the best is polished by a local CMA-ES (16 members, 2 % of
 each range, `--polish-generations`), and the best member seen, rounded to 6 decimals, is written
 with its fitness at the search's step and by the report (RK4 0.2 ms, C engine), the keys that define
 the problem, and the evaluations of every search that went into it.
@@ -29,7 +29,6 @@ from swing_mjx.outputs import analysis
 from swing_mjx.search import cmaes, native_search, problem
 from swing_mjx.studies import best_known
 
-STEP = {"integrator": "rk4", "dt": 0.001, "engine": "native"}
 POLISH_MEMBERS = 16
 POLISH_SIGMA = 0.02  # of each gene's range
 
@@ -69,12 +68,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=best_known.PATH)
     args = ap.parse_args(argv)
     lines = [json.loads(s) for path in args.runs for s in path.read_text().splitlines() if s.strip()]
-    overrides = [
-        f'sim.integrator="{STEP["integrator"]}"',
-        f"sim.dt={STEP['dt']}",
-        f'optimiser.engine="{STEP["engine"]}"',
-    ]
-    cfg = config.load(args.config, overrides)
+    cfg = config.load(args.config, ['optimiser.engine="native"'])
+    step = {"integrator": cfg.sim.integrator, "dt": cfg.sim.dt, "engine": "native"}
     prob = problem.make_problem(cfg)
     candidates = np.array([[d["genes"][n] for n in prob.names] for d in lines], float)
     f = np.asarray(native_search.evaluate(prob, candidates)[0], float)
@@ -90,14 +85,14 @@ def main(argv: list[str] | None = None) -> int:
     evaluations = searched(lines) + len(lines) + spent
     out = best_known.BestKnown(
         config=args.config,
-        search_step=STEP,
+        search_step=step,
         genes=dict(zip(prob.names, x.tolist())),
         search_fitness=round(search_f, 4),
         report_fitness=round(float(rep["fitness"]), 4),
         problem=best_known.problem_keys(cfg),
         found=(
             f"the best end of {len(lines)} searches ({', '.join(str(p) for p in args.runs)}), re-evaluated at "
-            f"RK4 1 ms on the C engine and polished by a local CMA-ES of {POLISH_MEMBERS} members at "
+            f"{step['integrator']} at {step['dt'] * 1e3:g} ms on the C engine and polished by a local CMA-ES of {POLISH_MEMBERS} members at "
             f"{POLISH_SIGMA} of each range for {args.polish_generations} generations "
             f"(experiments/2026-12-22_best_known/earn.py)"
         ),

@@ -1,16 +1,18 @@
 """The engine a search evaluates its populations on, by name (`optimiser.engine`).
 
-`mjx` (the default) is the package's own: one MJX model `vmap`ped over the population, sharded
+`mjx` is the package's own: one MJX model `vmap`ped over the population, sharded
 over the host's devices, the whole evaluation and the strategy's `tell` in one compiled function
 (run.make_steps). `native` steps the same population on MuJoCo's C engine, every member by one
-`mujoco.rollout` call over all cores, the muscle law in numpy between steps, and scores it with the
+`mujoco.rollout` call over all cores (the default), the muscle law in numpy between steps, and scores it with the
 same measures, summary and objective (native_search.py; the fitness agrees with MJX's to about
 0.002 m/s, float64 against float32: tests/test_native_search.py).
 
 Neither is in MacKenzie & Sprigings (2009), whose model was Autolev's equations; the choice is
 one of speed only. On this project's 2-core CPU (docs/performance.md) the C engine ran CMA-ES's
 64 members 1.3-1.6x faster than MJX, and `make run`'s GA at 512 members 1.08x slower (MJX
-compiles once, then steps a generation faster); on an accelerator MJX is the one that scales. The C engine runs in one process: a run over several processes
+compiles once, then steps a generation faster); at the search's RK4 step MJX compiles for a minute or
+more (55 s for `make run`'s evaluation), where the C engine compiles nothing. On an accelerator MJX
+is the one that scales. The C engine runs in one process: a run over several processes
 (distributed.py) is MJX's.
 """
 
@@ -68,14 +70,10 @@ def get(name: str) -> Engine:
 
 
 def check(name: str, command: str) -> Engine:
-    """`get`, and a one-line ConfigError where `command` cannot run on the engine: a sweep's
-    points share one MJX search (sweeps/search.py), whatever `optimiser.engine` says."""
+    """The engine `command` runs on: `get(name)`, except for a sweep, whose points share one MJX
+    search (sweeps/search.py) whatever `optimiser.engine` says, and which says so (study.py)."""
     e = get(name)
-    if command == "sweep" and name != "mjx":
-        raise config.ConfigError(
-            f"optimiser.engine: '{name}': a sweep's points share one MJX search; use 'mjx'"
-        )
-    return e
+    return ENGINES["mjx"] if command == "sweep" else e
 
 
 def make_steps(prob: problem.Problem) -> tuple[Callable, Callable]:

@@ -141,7 +141,12 @@ def run_sweep(
     files = SweepDir(out) if out is not None and writer else None
     log(
         f"sweep: {len(plist)} points in {len(grps)} group(s) of traced settings, one compiled search each "
-        f"({', '.join(str(len(g.members)) for g in grps)} points)"
+        f"({', '.join(str(len(g.members)) for g in grps)} points), on MJX"
+        + (
+            f" (optimiser.engine '{cfg.optimiser.engine}' is for optimise)"
+            if cfg.optimiser.engine != "mjx"
+            else ""
+        )
     )
     if files is not None:
         files.open(cfg, argv, resume)
