@@ -236,13 +236,11 @@ class TimingSection:
     onsets and durations a search varies)."""
 
     # onset s, duration s per generator (torso, shoulder, arm, wrist): the default's speed optimum
-    # (make run from the driver's address with the wrist's stops, 2026-12-22; the paper's: 0, 0.07,
-    # 0.17, 0.16 s)
-    onset: tuple[float, float, float, float] = _f(
-        [0.0475, 0.1324, 0.0963, 0.0899], "s", lambda v: min(v) >= 0
-    )
+    # (make run from the driver's address with the wrist's stops, searched at RK4 0.5 ms, 2026-12-22;
+    # the paper's: 0, 0.07, 0.17, 0.16 s)
+    onset: tuple[float, float, float, float] = _f([0.0381, 0.119, 0.0844, 0.0789], "s", lambda v: min(v) >= 0)
     duration: tuple[float, float, float, float] = _f(
-        [0.3216, 0.2779, 0.0435, 0.1469], "s", lambda v: min(v) >= 0
+        [0.3267, 0.2567, 0.0458, 0.1398], "s", lambda v: min(v) >= 0
     )
     tm_scale: float = _f(1.0, "-", _pos)
     omega_scale: float = _f(1.0, "-", _pos)

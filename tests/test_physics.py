@@ -68,8 +68,9 @@ def test_stopping_at_impact_streams_what_the_whole_horizon_streams(both, s, su):
     ):
         # two compiled programs in float32: the radial force (a difference quotient of momentum)
         # differs at 2e-5 relative, and the wrist's stops (on since 2026-12-22) make the swing stiff
-        # enough that the impact's values differ at up to 3e-4
-        np.testing.assert_allclose(getattr(s, f), getattr(full, f), rtol=1e-3, atol=1e-3, err_msg=f)
+        # enough that the impact's values differ at up to 3e-4; the default's face is 1 deg open at
+        # impact and differs by 0.002 deg (0.002 m/s of the face's penalty at most)
+        np.testing.assert_allclose(getattr(s, f), getattr(full, f), rtol=1e-3, atol=5e-3, err_msg=f)
     # the closest approach to the ball is no farther than the crossing's miss (within one step's travel)
     at = np.asarray(s.at_impact)
     miss = np.hypot(at[COL["rc_y"]] - su.geometry.ball[1], at[COL["rc_z"]] - su.geometry.ball[2])
