@@ -100,6 +100,20 @@ def test_bench_solve_times_three_searches_to_one_answer():
     assert (paper.sim.dt, paper.sim.integrator, paper.optimiser.plateau_generations) == (0.0002, "euler", 0)
 
 
+def test_bench_solve_on_the_c_engine_runs_fasts_search_once():
+    """With `fast` on the C engine (the default), `same_native` is `fast`'s own search."""
+    from conftest import TINY
+
+    from swing_mjx.studies import solve_bench
+
+    cfg = config.load("configs/quick.toml", TINY + ['optimiser.engine="native"', "optimiser.generations=1"])
+    logged: list[str] = []
+    res = solve_bench.solve(cfg, quick=False, log=logged.append, paper_budget=(8, 1))
+    assert [s.split(":")[0] for s in logged if not s.startswith(" ")] == ["fast", "paper_native"]
+    assert res["same_native"] == res["fast"] and res["fast"]["engine"] == "native"
+    assert res["ratio_same_strategy"] in (None, 1.0)
+
+
 def test_engine_registry_and_one_line_for_bad_engines(capsys):
     from conftest import TINY
 

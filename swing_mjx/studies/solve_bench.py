@@ -4,12 +4,13 @@ What a user waits for is the optimum, not steps per second. Three searches of th
 objective from the same seed, each timed from its start (compiles included) generation by
 generation:
 
-* `fast`: this project's pipeline, the config as it is (its `optimiser.engine`, MJX by default;
-  `sim.dt`, the plateau rule);
+* `fast`: this project's pipeline, the config as it is (its `optimiser.engine`, the C engine by
+  default; `sim.dt`, the plateau rule);
 * `paper_native`: the paper's GA on MuJoCo's C engine at the settings a user following the paper
   would run (`PAPER`: the GA, Euler at 0.2 ms, every generation of the default budget of 512 x 100
   whatever `fast` uses; native_search.py);
-* `same_native`: `fast`'s strategy and step on the C engine, so the engine's own share shows.
+* `same_native`: `fast`'s strategy and step on the C engine, so the engine's own share shows
+  (where `fast` is on the C engine already, it is `fast`'s own search, run once).
 
 The searches' own fitness is not comparable across steps, so the best member of every generation
 is re-simulated as the reports are (`sim.report_integrator` at `sim.report_dt`, C engine). The
@@ -138,11 +139,14 @@ def solve(
         "paper_native": (paper_config(cfg, paper_budget), "native"),
         "same_native": (cfg, "native"),
     }
+    if cfg.optimiser.engine == "native":  # the same search as fast's: run once
+        del runs["same_native"]
     out = {}
     for name, (c, engine) in runs.items():
         log(f"{name}: {c.optimiser.strategy}, {c.sim.integrator} {1000 * c.sim.dt:g} ms, {engine} ...")
         out[name] = search(c, engine, log)
     _answers(cfg, out)
+    out.setdefault("same_native", out["fast"])
     target = _target(cfg, best_known, out)
     res = {
         "best_known": target,
@@ -160,7 +164,7 @@ def solve(
             "answer": float(r["answer"][-1]),
             "seconds_to_answer": answered(r, target, tol),
         }
-    t = {k: res[k]["seconds_to_answer"] for k in runs}
+    t = {k: res[k]["seconds_to_answer"] for k in out}
     res["ratio_time_to_solution"] = t["paper_native"] / t["fast"] if t["fast"] and t["paper_native"] else None
     res["ratio_same_strategy"] = t["same_native"] / t["fast"] if t["fast"] and t["same_native"] else None
     # the paper's GA never answered within its whole budget: its time to the answer is at least its
