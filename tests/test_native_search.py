@@ -28,10 +28,13 @@ def test_the_c_engine_scores_a_population_as_mjx_does(prob, su, params):
         timing, p = problem.member(prob, x[i], params)
         s = problem.summary_jit(su, timing, p, prob.ref)
         pens = objectives.penalties(s, ball, prob.cfg.penalty)
+        # float64 against float32: 0.02 m/s, and 0.1 % of a penalty on top (a miss costs 100 m/s
+        # per m, so a fraction of a millimetre of the clubhead's path moves it by a few hundredths)
+        tol = 0.02 + 1e-3 * float(sum(pens.values()))
         assert fn[i] == pytest.approx(
-            float(objectives.score(prob.objective, s, ball, prob.cfg.penalty)), abs=0.02
+            float(objectives.score(prob.objective, s, ball, prob.cfg.penalty)), abs=tol
         )
-        assert pn[i] == pytest.approx(float(sum(pens.values())), abs=0.02)
+        assert pn[i] == pytest.approx(float(sum(pens.values())), abs=tol)
         assert gn[i] == pytest.approx(float(objectives.gx(s)), abs=0.01)
     assert gn[0] > 30  # the config's swing hits: the comparison covers an impact
 
