@@ -21,15 +21,9 @@ MJX_STEP = {"sim": {"integrator": "euler"}}
 
 
 @pytest.fixture(scope="session")
-def paper_cfg():
-    """configs/paper.toml as it is: the default problem at its own search step."""
-    return config.load("configs/paper.toml")
-
-
-@pytest.fixture(scope="session")
-def cfg(paper_cfg):
-    """The default problem at Euler's step (MJX_STEP), for the tests that step it on MJX."""
-    return config.merge(paper_cfg, MJX_STEP)
+def cfg():
+    """configs/paper.toml at Euler's step (MJX_STEP), for the tests that step it on MJX."""
+    return config.merge(config.load("configs/paper.toml"), MJX_STEP)
 
 
 @pytest.fixture(scope="session")
