@@ -53,8 +53,19 @@ def _polish(prob: problem.Problem, best: np.ndarray) -> dict | None:
         return None
     from .search import polish
 
-    _log(f"gradient polish of the GA's best ({opt.polish_steps} steps) ...")
-    return polish.polish(prob, best, int(opt.polish_steps), opt.polish_lr, log=_log)
+    steps = int(opt.polish_steps)
+    if opt.polish_method == "adam":
+        _log(f"gradient polish of the search's best ({steps} steps) ...")
+        out = polish.polish(prob, best, steps, opt.polish_lr, log=_log)
+    else:
+        _log(
+            f"polishing the search's best: a local CMA-ES, {opt.polish_members} members x {steps} generations"
+            f" at {opt.polish_sigma:g} of each range, on MuJoCo's C engine ..."
+        )
+        out = polish.local_cmaes(
+            prob, best, steps, opt.polish_sigma, opt.polish_members, int(opt.seed), log=_log
+        )
+    return {"method": opt.polish_method, **out}
 
 
 def _save_optimum(out: Path, prob: problem.Problem, res: dict, result: dict, traj, best: np.ndarray) -> None:

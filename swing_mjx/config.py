@@ -358,8 +358,13 @@ class Optimiser:
     duration_fixed: tuple[float, ...] = _f([], "s (-1: searched)", _held)
     tm_scale_bounds: tuple[float, float] = _f([0.7, 1.3], "-")
     omega_scale_bounds: tuple[float, float] = _f([0.7, 1.3], "-")
-    polish_steps: int = _f(0, "-", _nonneg)
-    polish_lr: float = _f(0.002, "s", _pos)
+    # a polish of the search's best (polish.py): a local CMA-ES on the C engine, or Adam through MJX;
+    # polish_steps is its generations (cmaes) or steps (adam), 0: off
+    polish_method: str = _f("cmaes", "cmaes/adam", _one_of("cmaes", "adam"))
+    polish_steps: int = _f(200, "-", _nonneg)
+    polish_sigma: float = _f(0.1, "fraction of each variable's range (cmaes)", lambda v: 0 < v <= 1)
+    polish_members: int = _f(32, "- (cmaes)", lambda v: v >= 4)
+    polish_lr: float = _f(0.002, "s (adam)", _pos)
     devices: int = _f(0, "0 = all host cores", _nonneg)
 
 

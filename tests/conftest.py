@@ -57,6 +57,7 @@ TINY = [
     "optimiser.population=8",
     "optimiser.generations=4",
     "optimiser.checkpoint_every=2",
+    "optimiser.polish_steps=0",  # the polish has its own tests (test_polish.py)
 ]
 
 

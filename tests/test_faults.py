@@ -1,7 +1,7 @@
-"""Fault injection: a small `optimise` stopped at each stage (compiling, a generation, the report's
-re-simulation, the writing of its files) by SIGTERM or SIGKILL, then `--resume`d, ends on the
-uninterrupted run's `best.json`, byte for byte; a checkpoint write that fails (a full disk) stops
-the run with one line and leaves the previous checkpoint intact."""
+"""Fault injection: a small `optimise` stopped at each stage (compiling, a generation, the polish
+of its best, the report's re-simulation, the writing of its files) by SIGTERM or SIGKILL, then
+`--resume`d, ends on the uninterrupted run's `best.json`, byte for byte; a checkpoint write that
+fails (a full disk) stops the run with one line and leaves the previous checkpoint intact."""
 
 from __future__ import annotations
 
@@ -28,6 +28,7 @@ SMALL = [
 STAGES = {  # a line the run prints as it enters the stage
     "compile": "compiling the evaluation",
     "generation": "gen    2/4",
+    "polish": "polishing the search's best",
     "report": "re-simulating the swing",
     "files": "writing the trajectory",
 }

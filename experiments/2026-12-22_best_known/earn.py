@@ -21,12 +21,11 @@ import subprocess
 import sys
 from pathlib import Path
 
-import jax
 import numpy as np
 
 from swing_mjx import config
 from swing_mjx.outputs import analysis
-from swing_mjx.search import cmaes, native_search, problem
+from swing_mjx.search import native_search, polish, problem
 from swing_mjx.studies import best_known
 
 POLISH_MEMBERS = 16
@@ -45,19 +44,10 @@ def searched(lines: list[dict], population: int = 64) -> int:
 def polished(
     prob: problem.Problem, x0: np.ndarray, generations: int, seed: int = 0
 ) -> tuple[np.ndarray, float, int]:
-    """A local CMA-ES from `x0`: the best member seen, its fitness and the evaluations spent."""
-    p = cmaes.params(prob.lo, prob.hi, POLISH_SIGMA, POLISH_MEMBERS)
-    st = cmaes.init(jax.random.PRNGKey(seed), p, POLISH_MEMBERS)
-    st = dataclasses.replace(st, mean=cmaes.to_box(x0, p), age=st.age + 1)
-    ask, tell = jax.jit(cmaes.ask), jax.jit(cmaes.tell)
-    best_x, best_f = x0, float(native_search.evaluate(prob, x0[None])[0][0])
-    for g in range(generations):
-        x = np.asarray(ask(jax.random.PRNGKey(1000 + g), st, p), float)
-        f = np.asarray(native_search.evaluate(prob, x)[0], float)
-        st = tell(st, x, f, p)
-        if f.max() > best_f:
-            best_x, best_f = x[int(np.argmax(f))], float(f.max())
-    return best_x, best_f, 1 + generations * POLISH_MEMBERS
+    """A local CMA-ES from `x0` (polish.local_cmaes): the best member seen, its fitness and the
+    evaluations spent."""
+    out = polish.local_cmaes(prob, x0, generations, POLISH_SIGMA, POLISH_MEMBERS, seed, log=lambda s: None)
+    return out["x"], out["fitness"], 1 + generations * POLISH_MEMBERS
 
 
 def main(argv: list[str] | None = None) -> int:

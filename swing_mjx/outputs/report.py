@@ -270,6 +270,12 @@ def format_result(result: dict) -> str:
     if result.get("restarts"):
         fired = ", ".join(f"{k} {n}" for k, n in result["restarts"].items() if n) or "none"
         text += f"\nrestarts           {sum(result['restarts'].values())} ({fired})"
+    if result.get("polish"):
+        pol = result["polish"]
+        text += (
+            f"\npolish ({pol.get('method', 'adam')})     {pol['ga_fitness']:.3f} -> {pol['fitness']:.3f} "
+            f"({pol['gain']:+.3f}{'' if pol['improved'] else ', the search kept'})"
+        )
     v = result.get("variables", {})
     if "tm_scale" in v:
         text += f"\nrecovered scales   Tm x{v['tm_scale']:.3f}, omega_max x{v['omega_scale']:.3f}"

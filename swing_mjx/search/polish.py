@@ -1,9 +1,16 @@
-"""Gradient polish of the GA's best member (beyond the paper): MJX is differentiable, so the
-fitness of one swing can be climbed with optax's Adam through the whole simulation.
+"""Polishes of the search's best member (beyond the paper), by `optimiser.polish_method`:
 
-The impact time is found by interpolating the crossing of the ball's plane, so Gx at impact is a
-smooth function of the timing vector between crossings, but the penalties have kinks; we keep the
-best point seen and report whether the polish improved on the GA.
+- `cmaes` (the default): a local CMA-ES centred on the best member, its step a fraction of each
+  gene's range (`polish_sigma`), `polish_members` a generation for `polish_steps` generations, on
+  MuJoCo's C engine (at 16 members a generation the C engine is the faster one: docs/performance.md).
+  The search's end is often not a local optimum: from `make run`'s GA ends (seeds 0-2, 38.9-39.3 m/s)
+  100 generations of 16 gained 1.9-2.3 m/s, 3 % of the GA's evaluations (docs/strategies.md).
+- `adam`: MJX is differentiable, so the fitness of one swing can be climbed with optax's Adam
+  through the whole simulation. The impact time is found by interpolating the crossing of the
+  ball's plane, so Gx at impact is a smooth function of the timing vector between crossings, but
+  the penalties have kinks.
+
+Either keeps the best point seen and reports whether it improved on the search's.
 """
 
 from __future__ import annotations
@@ -16,8 +23,58 @@ import jax.numpy as jnp
 import numpy as np
 import optax
 
-from . import problem
+from . import cmaes, native_search, problem
 from .problem import Problem
+
+
+def _outcome(best_x, best_f: float, start_f: float, history: list[float]) -> dict:
+    return {
+        "x": np.asarray(best_x),
+        "fitness": best_f,
+        "ga_fitness": start_f,
+        "improved": best_f > start_f,
+        "gain": best_f - start_f,
+        "history": history,
+    }
+
+
+def local_cmaes(
+    prob: Problem,
+    x0: np.ndarray,
+    generations: int,
+    sigma: float,
+    members: int,
+    seed: int = 0,
+    log: Callable[[str], None] = print,
+    fitness: Callable[[np.ndarray], np.ndarray] | None = None,
+) -> dict:
+    """A CMA-ES of `members` a generation centred on `x0` at step `sigma` (a fraction of each
+    gene's range), for `generations` generations: the best member seen (`x0` where none is
+    better), its fitness, the fitness of `x0` and each generation's best so far. `fitness` maps a
+    population (P, n) to its fitness (P,); by default the problem's on the C engine."""
+    if fitness is None:
+
+        def fitness(x):
+            return native_search.evaluate(prob, x)[0]
+
+    p = cmaes.params(prob.lo, prob.hi, sigma, members)
+    st = cmaes.init(jax.random.PRNGKey(seed), p, members)
+    # centred on x0 and past the first generation, which would only re-centre the mean
+    st = dataclasses.replace(st, mean=cmaes.to_box(jnp.asarray(x0), p), age=st.age + 1)
+    ask, tell = jax.jit(cmaes.ask), jax.jit(cmaes.tell)
+    key = jax.random.fold_in(jax.random.PRNGKey(seed), 1)
+    start_f = float(np.asarray(fitness(np.asarray(x0, float)[None]), float)[0])
+    best_x, best_f, history = np.asarray(x0, float), start_f, [start_f]
+    for g in range(generations):
+        x = np.asarray(ask(jax.random.fold_in(key, g), st, p), float)
+        f = np.asarray(fitness(x), float)
+        st = tell(st, x, f, p)
+        if np.nanmax(f) > best_f:
+            best_x, best_f = x[int(np.nanargmax(f))], float(np.nanmax(f))
+        history.append(best_f)
+        if (g + 1) % 10 == 0 or g + 1 == generations:
+            log(f"polish generation {g + 1}/{generations}: best {best_f:.3f} (the search's {start_f:.3f})")
+    return _outcome(best_x, best_f, start_f, history)
 
 
 def polish(prob: Problem, x0: np.ndarray, steps: int, lr: float, log: Callable[[str], None] = print) -> dict:
@@ -53,11 +110,4 @@ def polish(prob: Problem, x0: np.ndarray, steps: int, lr: float, log: Callable[[
             break
         upd, state = opt.update(-g, state, x)  # ascend
         x = jnp.clip(optax.apply_updates(x, upd), lo, hi)
-    return {
-        "x": np.asarray(best_x),
-        "fitness": best_f,
-        "ga_fitness": f0,
-        "improved": best_f > f0,
-        "gain": best_f - f0,
-        "history": history,
-    }
+    return _outcome(best_x, best_f, f0, history)

@@ -1,0 +1,91 @@
+"""The polish of the search's best (polish.py): a local CMA-ES on functions whose top is known by
+hand, on the C engine, and through the CLI into best.json and the report."""
+
+import json
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from conftest import TINY
+
+from swing_mjx import cli, config
+from swing_mjx.search import native_search, polish, problem
+
+BOX = SimpleNamespace(lo=np.zeros(3), hi=np.ones(3))  # all local_cmaes reads of a problem
+
+
+def _sphere(top):
+    return lambda x: -np.sum((np.asarray(x) - top) ** 2, axis=1)
+
+
+def test_local_cmaes_climbs_a_sphere_to_its_top():
+    top = np.array([0.3, 0.62, 0.45])
+    out = polish.local_cmaes(BOX, np.full(3, 0.5), 80, 0.1, 8, log=lambda s: None, fitness=_sphere(top))
+    assert np.allclose(out["x"], top, atol=1e-3)
+    assert out["ga_fitness"] == pytest.approx(-np.sum((0.5 - top) ** 2))
+    assert out["improved"] and out["gain"] == pytest.approx(out["fitness"] - out["ga_fitness"])
+    assert len(out["history"]) == 81 and np.all(np.diff(out["history"]) >= 0)
+
+
+def test_local_cmaes_keeps_the_start_where_nothing_is_better():
+    x0 = np.array([0.2, 0.9, 0.5])
+    out = polish.local_cmaes(BOX, x0, 5, 0.1, 8, log=lambda s: None, fitness=_sphere(x0))
+    assert np.array_equal(out["x"], x0) and out["fitness"] == out["ga_fitness"] == 0.0
+    assert not out["improved"] and out["gain"] == 0.0
+
+
+def test_local_cmaes_stays_in_the_bounds_and_repeats_with_its_seed():
+    # the top lies outside the box: the best is on its face, never past it
+    top = np.array([1.4, 0.5, -0.3])
+    runs = [
+        polish.local_cmaes(BOX, np.full(3, 0.5), 30, 0.2, 8, seed, log=lambda s: None, fitness=_sphere(top))
+        for seed in (3, 3, 4)
+    ]
+    for r in runs:
+        assert np.all(r["x"] >= 0.0) and np.all(r["x"] <= 1.0)
+        assert r["x"][0] > 0.95 and r["x"][2] < 0.05
+    assert np.array_equal(runs[0]["x"], runs[1]["x"]) and not np.array_equal(runs[0]["x"], runs[2]["x"])
+
+
+def test_local_cmaes_on_the_c_engine_returns_what_the_engine_scores():
+    cfg = config.load("configs/quick.toml", TINY + ['optimiser.engine="native"'])
+    prob = problem.make_problem(cfg)
+    x0 = (np.asarray(prob.lo) + np.asarray(prob.hi)) / 2
+    logged: list[str] = []
+    out = polish.local_cmaes(prob, x0, 2, 0.1, 4, log=logged.append)
+    again = native_search.evaluate(prob, out["x"][None])[0][0]
+    assert out["fitness"] == pytest.approx(float(again), abs=1e-9) and out["fitness"] >= out["ga_fitness"]
+    assert logged == [
+        f"polish generation 2/2: best {out['fitness']:.3f} (the search's {out['ga_fitness']:.3f})"
+    ]
+
+
+def test_optimise_polishes_its_best_into_best_json_and_the_report(tmp_path, capsys):
+    out = tmp_path / "run"
+    sets = TINY + ['optimiser.engine="native"', "optimiser.polish_steps=2", "optimiser.polish_members=4"]
+    args = ["optimise", "configs/quick.toml", "--out", str(out)] + sum([["--set", s] for s in sets], [])
+    assert cli.main(args) == 0
+    text = capsys.readouterr()
+    best = json.loads((out / "best.json").read_text())
+    pol = best["polish"]
+    assert pol["method"] == "cmaes" and len(pol["history"]) == 3
+    assert pol["ga_fitness"] == pytest.approx(best["ga_fitness"], abs=1e-6)  # the same swing, the same engine
+    assert best["fitness"] == pytest.approx(max(pol["fitness"], best["ga_fitness"]), abs=1e-6)
+    assert "polishing the search's best: a local CMA-ES, 4 members x 2 generations" in text.err
+    assert f"polish (cmaes)     {pol['ga_fitness']:.3f} -> {pol['fitness']:.3f}" in text.out
+    # a finished run continued: the same search, the same polish, the same optimum
+    assert cli.main(args + ["--continue"]) == 0
+    capsys.readouterr()
+    assert json.loads((out / "best.json").read_text())["variables"] == best["variables"]
+
+
+def test_a_bad_polish_setting_is_one_line(capsys):
+    sets = sum([["--set", s] for s in TINY], [])
+    for bad, words in (
+        ('optimiser.polish_method="newton"', "optimiser.polish_method"),
+        ("optimiser.polish_sigma=0", "optimiser.polish_sigma"),
+        ("optimiser.polish_members=2", "optimiser.polish_members"),
+    ):
+        rc = cli.main(["optimise", "configs/quick.toml"] + sets + ["--set", bad])
+        err = capsys.readouterr().err.strip().splitlines()
+        assert rc == 2 and len(err) == 1 and words in err[0], err
