@@ -49,8 +49,27 @@ def test_generator_work_by_hand():
     assert contributions.generator_work(rows, None, dt) == pytest.approx(2 * w)
 
 
+def test_generator_peaks_by_hand():
+    """Each generator's torque a triangle peaking at its own step; its joint's speed t - 0.02 s
+    (so the speed at a peak is known); a larger torque after impact is not a peak before it."""
+    n, dt = 100, 0.001
+    rows = np.zeros((n, simulate.NS))
+    t = np.arange(n) * dt
+    rows[:, COL["t"]] = t
+    peaks = [10, 25, 40, 55]  # the steps of the peaks: 0.010, 0.025, 0.040, 0.055 s
+    for j, k in enumerate(peaks):
+        rows[:, COL["tau_torso"] + j] = 100.0 - np.abs(np.arange(n) - k)
+        rows[:, COL["qd_torso"] + j] = t - 0.02
+    rows[70:, COL["tau_wrist"]] = 500.0  # after impact
+    when, speed = contributions.generator_peaks(rows, 0.06)
+    assert when == pytest.approx(t[peaks]) and speed == pytest.approx(t[peaks] - 0.02)
+    assert speed[0] < 0 < speed[1]  # the torso's peak while its joint turns back: lengthening
+    when, _ = contributions.generator_peaks(rows, None)
+    assert when[3] == pytest.approx(0.07)
+
+
 def test_report_without_impact_has_no_split(built, cfg):
     rows, qpos, qvel = _swing(built, cfg, 50)
     r = contributions.report(built, rows, qpos, qvel, None)
     assert r["velocity_contribution_mps"] is None
-    assert set(r["generator_work_j"]) == set(JOINTS)
+    assert set(r["generator_work_j"]) == set(r["peak_torque_joint_speed_radps"]) == set(JOINTS)

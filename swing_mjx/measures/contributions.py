@@ -70,15 +70,32 @@ def generator_work(rows: np.ndarray, t_impact: float | None, dt: float) -> np.nd
     return (tau * qd).sum(axis=0) * dt
 
 
+def generator_peaks(rows: np.ndarray, t_impact: float | None) -> tuple[np.ndarray, np.ndarray]:
+    """(4,) the time (s) of each generator's largest torque before impact (or the horizon), and (4,)
+    its joint's speed then (rad/s, positive in the downswing direction). A negative speed is a
+    generator at its peak while its joint turns against it, lengthening: eq. 3's force-velocity
+    factor is then above 1 (the eccentric branch, docs/model.md)."""
+    t = rows[:, COL["t"]]
+    use = t < t_impact if t_impact is not None else np.isfinite(t)
+    tau = rows[use, COL["tau_torso"] : COL["tau_wrist"] + 1]
+    qd = rows[use, COL["qd_torso"] : COL["qd_wrist"] + 1]
+    k = np.argmax(tau, axis=0)
+    return t[use][k], qd[k, np.arange(len(JOINTS))]
+
+
 def report(
     built: model.Built, rows: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, t_impact: float | None
 ) -> dict:
     """`velocity_contribution_mps` (per source `[x, y, z]`, null without impact),
-    `generator_work_j` (per generator) and the `address` the geometry implies, for a swing report."""
+    `generator_work_j` and the time and joint speed of each generator's peak (per generator), and
+    the `address` the geometry implies, for a swing report."""
     dt = float(built.mj.opt.timestep)
     work = generator_work(rows, t_impact, dt)
+    when, speed = generator_peaks(rows, t_impact)
     out: dict = {
         "generator_work_j": {j: float(w) for j, w in zip(JOINTS, work)},
+        "peak_torque_time_s": {j: float(x) for j, x in zip(JOINTS, when)},
+        "peak_torque_joint_speed_radps": {j: float(x) for j, x in zip(JOINTS, speed)},
         "address": model.address_summary(built),
     }
     if t_impact is None:

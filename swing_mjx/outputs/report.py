@@ -228,6 +228,15 @@ def format_report(rep: dict) -> str:
             + "  ".join(f"{k} ({v[0]:.1f}, {v[1]:.1f}, {v[2]:.1f})" for k, v in split.items())
             + " m/s"
         )
+    if "peak_torque_joint_speed_radps" in rep:
+        lines.append(
+            "at the peaks       "
+            + "  ".join(
+                f"{k} {rep['peak_torque_time_s'][k]:.3f} s {w:+.2f}"
+                for k, w in rep["peak_torque_joint_speed_radps"].items()
+            )
+            + " rad/s (joint speed; < 0: lengthening)"
+        )
     if "generator_work_j" in rep:
         lines.append(
             "generator work     "
