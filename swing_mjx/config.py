@@ -236,11 +236,13 @@ class TimingSection:
     onsets and durations a search varies)."""
 
     # onset s, duration s per generator (torso, shoulder, arm, wrist): the default's speed optimum
-    # (make run from the driver's address with the wrist's stops, searched at RK4 0.5 ms, 2026-12-22;
-    # the paper's: 0, 0.07, 0.17, 0.16 s)
-    onset: tuple[float, float, float, float] = _f([0.0381, 0.119, 0.0844, 0.0789], "s", lambda v: min(v) >= 0)
+    # (make run from the driver's address with the wrist's stops, searched at RK4 0.5 ms and
+    # polished, 2026-12-22; the paper's: 0, 0.07, 0.17, 0.16 s)
+    onset: tuple[float, float, float, float] = _f(
+        [0.0503, 0.1315, 0.0753, 0.0769], "s", lambda v: min(v) >= 0
+    )
     duration: tuple[float, float, float, float] = _f(
-        [0.3267, 0.2567, 0.0458, 0.1398], "s", lambda v: min(v) >= 0
+        [0.3897, 0.3096, 0.0064, 0.1682], "s", lambda v: min(v) >= 0
     )
     tm_scale: float = _f(1.0, "-", _pos)
     omega_scale: float = _f(1.0, "-", _pos)

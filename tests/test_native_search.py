@@ -28,9 +28,12 @@ def test_the_c_engine_scores_a_population_as_mjx_does(prob, su, params):
         timing, p = problem.member(prob, x[i], params)
         s = problem.summary_jit(su, timing, p, prob.ref)
         pens = objectives.penalties(s, ball, prob.cfg.penalty)
-        # float64 against float32: 0.02 m/s, and 0.1 % of a penalty on top (a miss costs 100 m/s
-        # per m, so a fraction of a millimetre of the clubhead's path moves it by a few hundredths)
-        tol = 0.02 + 1e-3 * float(sum(pens.values()))
+        # float64 against float32: 0.02 m/s, and 1 % of a penalty on top. A penalty is steep in
+        # where and how the head meets the ball (a miss costs 100 m/s per m, and the face angle
+        # is read at the crossing's instant), so float32's crossing moves it: on the default of
+        # 2026-12-22 the config's own swing at this step (10.4 m/s of face, loft and miss penalty)
+        # differs by 0.09 m/s, the five others by at most 0.04 on 28-231 m/s
+        tol = 0.02 + 1e-2 * float(sum(pens.values()))
         assert fn[i] == pytest.approx(
             float(objectives.score(prob.objective, s, ball, prob.cfg.penalty)), abs=tol
         )

@@ -33,10 +33,13 @@ POLISH_SIGMA = 0.02  # of each gene's range
 
 
 def searched(lines: list[dict], population: int = 64) -> int:
-    """Swings evaluated by the searches of `lines` (one generation 0 and each generation after; a
-    line's own `population` where it gives one, as a GA's run does)."""
+    """Swings evaluated by the searches of `lines`: a line's own `evaluations` where it gives them
+    (a polish's, polish_grid.py), else one generation 0 and each generation after, of the line's
+    own `population` where it gives one (a GA's run)."""
     return sum(
-        d.get("population", population) * (len(d["curve"]) if "curve" in d else d["generations_run"] + 1)
+        d["evaluations"]
+        if "evaluations" in d
+        else d.get("population", population) * (len(d["curve"]) if "curve" in d else d["generations_run"] + 1)
         for d in lines
     )
 

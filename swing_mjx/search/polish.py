@@ -4,7 +4,7 @@
   gene's range (`polish_sigma`), `polish_members` a generation for `polish_steps` generations, on
   MuJoCo's C engine (at 16 members a generation the C engine is the faster one: docs/performance.md).
   The search's end is often not a local optimum: from `make run`'s GA ends (seeds 0-2, 38.9-39.3 m/s)
-  100 generations of 16 gained 1.9-2.3 m/s, 3 % of the GA's evaluations (docs/strategies.md).
+  200 generations of 32 reached 42.03-42.07, for 13 % of the GA's evaluations (docs/strategies.md).
 - `adam`: MJX is differentiable, so the fitness of one swing can be climbed with optax's Adam
   through the whole simulation. The impact time is found by interpolating the crossing of the
   ball's plane, so Gx at impact is a smooth function of the timing vector between crossings, but
