@@ -56,10 +56,10 @@ def test_population_rollout_stops_after_every_members_impact(built, cfg, timing)
     """The stop rule of simulate.summary: the first check (every chunk) after the last impact."""
     from swing_mjx.physics import simulate
 
-    x = controls.ravel(timing, xp=np)
-    late = x.copy()
-    late[:4] += 0.01  # the same swing, 10 ms later
-    genes = controls.unravel(controls.Timing, np.stack([x, late]))
+    late = controls.ravel(timing, xp=np)
+    early = late.copy()
+    early[:4] -= 0.01  # the same swing, 10 ms earlier: the config's own swing is the last to strike
+    genes = controls.unravel(controls.Timing, np.stack([early, late]))
     n = cfg.sim.n_steps
     _, ran = native.population_rollout(built, cfg, genes, n, threads=2, stop_at_impact=True)
     g = simulate.GeometryParams.from_built(built)
