@@ -492,7 +492,7 @@ def _check(cfg: Config) -> Config:
     for joint, on in zip(JOINTS, t.onset):
         if on >= sim.horizon:
             raise ConfigError(
-                f"config key 'timing.onset': {joint} onset {on} s is past the horizon {sim.horizon} s"
+                f"config key 'timing.onset': {joint} onset {on} s is past the horizon (sim.horizon) {sim.horizon} s"
             )
     if sim.dt >= sim.horizon:
         raise ConfigError(f"config key 'sim.dt': must be below the horizon (got {sim.dt!r})")
