@@ -89,3 +89,16 @@ def test_a_bad_polish_setting_is_one_line(capsys):
         rc = cli.main(["optimise", "configs/quick.toml"] + sets + ["--set", bad])
         err = capsys.readouterr().err.strip().splitlines()
         assert rc == 2 and len(err) == 1 and words in err[0], err
+
+
+def test_a_nan_member_is_never_the_polished_best():
+    """Members past x0 = 0.5 score NaN (a diverged swing); the top of the rest is at x0 = 0.5."""
+    top = np.array([0.9, 0.4, 0.6])
+
+    def fitness(x):
+        f = _sphere(top)(x)
+        return np.where(np.asarray(x)[:, 0] > 0.5, np.nan, f)
+
+    out = polish.local_cmaes(BOX, np.array([0.3, 0.5, 0.5]), 40, 0.1, 8, log=lambda s: None, fitness=fitness)
+    assert np.isfinite(out["fitness"]) and out["x"][0] <= 0.5 and out["improved"]
+    assert np.all(np.isfinite(out["history"]))

@@ -2,7 +2,8 @@
 
 - `cmaes` (the default): a local CMA-ES centred on the best member, its step a fraction of each
   gene's range (`polish_sigma`), `polish_members` a generation for `polish_steps` generations, on
-  MuJoCo's C engine (at 16 members a generation the C engine is the faster one: docs/performance.md).
+  MuJoCo's C engine (at a few dozen members a generation the C engine is the faster one: at
+  P = 64 in docs/performance.md).
   The search's end is often not a local optimum: from `make run`'s GA ends (seeds 0-2, 38.9-39.3 m/s)
   200 generations of 32 reached 42.03-42.07, for 13 % of the GA's evaluations (docs/strategies.md).
 - `adam`: MJX is differentiable, so the fitness of one swing can be climbed with optax's Adam
@@ -69,8 +70,9 @@ def local_cmaes(
         x = np.asarray(ask(jax.random.fold_in(key, g), st, p), float)
         f = np.asarray(fitness(x), float)
         st = tell(st, x, f, p)
-        if np.nanmax(f) > best_f:
-            best_x, best_f = x[int(np.nanargmax(f))], float(np.nanmax(f))
+        i = int(np.argmax(np.where(np.isfinite(f), f, -np.inf)))  # a NaN member is never the best
+        if f[i] > best_f:
+            best_x, best_f = x[i], float(f[i])
         history.append(best_f)
         if (g + 1) % 10 == 0 or g + 1 == generations:
             log(f"polish generation {g + 1}/{generations}: best {best_f:.3f} (the search's {start_f:.3f})")
