@@ -13,7 +13,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .. import config
-from ..measures import checks, contributions, loads, posture
+from ..measures import checks, contributions, energy, loads, posture
 from ..physics import controls, model, native, simulate
 from ..search import problem
 from . import report
@@ -79,5 +79,6 @@ def analyse(
     rep.update(checks.report(rb, rows, qpos, qvel, rep, np.asarray(genes.onset)))
     rep.update(posture.report(rb, rows, qpos, rep["impact_time_s"]))
     rep.update(loads.report(rb, prob.cfg.passive, rows, qpos, qvel, rep["impact_time_s"]))
+    rep["energy_budget_j"] = energy.budget(rb, prob.cfg.passive, rows, qpos, qvel, rep["impact_time_s"])
     rep["headline"] = report.headline(rep)  # the text report's first line, hints included, in the JSON too
     return rep, traj

@@ -18,7 +18,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .. import config, rundir
-from ..measures import checks, loads, objectives, posture
+from ..measures import checks, energy, loads, objectives, posture
 from ..names import JOINTS
 from ..physics import model, simulate
 from ..physics.simulate import COL, Summary
@@ -243,6 +243,8 @@ def format_report(rep: dict) -> str:
             + "  ".join(f"{k} {w:.0f}" for k, w in rep["generator_work_j"].items())
             + " J"
         )
+    if rep.get("energy_budget_j"):
+        lines.append(energy.format_energy(rep["energy_budget_j"]))
     if rep.get("ball"):
         lines += ball_lines(rep["ball"])
     if "rmse_deg" in rep:
