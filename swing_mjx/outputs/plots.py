@@ -220,9 +220,28 @@ def strobe(points: np.ndarray, times: np.ndarray, ball: np.ndarray, out: Path, e
     return save(fig, out / "strobe.png", tight=False)  # the colour bar's axes: no tight layout
 
 
+def _energy_panel(ax, budget: dict | None) -> None:
+    """The energy budget's kinetic energy at impact by segment, beside the shaft's strain peak and
+    what its damping took (measures/energy.py)."""
+    if not budget:
+        ax.text(0.5, 0.5, "no impact: no budget", ha="center", transform=ax.transAxes)
+        return
+    kinetic = budget["kinetic_at_impact_j"]
+    names = [k.replace("_", " ") for k in kinetic] + ["shaft strain\n(peak)", "shaft\ndamped"]
+    vals = [*kinetic.values(), budget["strain_peak_j"], budget["damping_loss_j"]]
+    ax.bar(range(len(vals)), vals, color=["C0"] * len(kinetic) + ["C1", "C3"])
+    ax.set_xticks(range(len(vals)), names, fontsize=7)
+    ax.set_ylabel("energy (J)")
+    ax.set_title(
+        f"Kinetic energy at impact by segment (work in {sum(budget['work_j'].values()):.0f} J)", fontsize=9
+    )
+    ax.grid(alpha=0.3, axis="y")
+
+
 def speed_sources(rep: dict, out: Path) -> Path:
-    """Clubhead velocity at impact split by source, and each generator's work up to impact."""
-    fig, axs = plt.subplots(1, 2, figsize=(12, 4.5), gridspec_kw={"width_ratios": [3, 2]})
+    """Clubhead velocity at impact split by source, each generator's work up to impact, and where
+    the energy is at impact."""
+    fig, axs = plt.subplots(1, 3, figsize=(16, 4.5), gridspec_kw={"width_ratios": [3, 2, 3]})
     split = rep.get("velocity_contribution_mps")
     ax = axs[0]
     if split:
@@ -250,6 +269,7 @@ def speed_sources(rep: dict, out: Path) -> Path:
     axs[1].set_ylabel("work up to impact (J)")
     axs[1].set_title("Work of each torque generator", fontsize=9)
     axs[1].grid(alpha=0.3, axis="y")
+    _energy_panel(axs[2], rep.get("energy_budget_j"))
     return save(fig, out / "speed_sources.png")
 
 
