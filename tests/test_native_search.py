@@ -68,6 +68,7 @@ def test_rk4_rollout_scores_as_the_report_does(prob, params):
     assert f == pytest.approx(float(objectives.score(rk.objective, s, ball, rk.cfg.penalty)), abs=1e-4)
 
 
+@pytest.mark.slow  # three whole searches timed: a benchmark, 39 s on 2 cores at 2 GHz
 def test_bench_solve_times_three_searches_to_one_answer():
     from conftest import TINY
 

@@ -78,6 +78,7 @@ def _compare(f, n, lo, hi, target, tol_fun, factor):
     assert np.median(mine) <= factor * np.median(ref), (mine, ref)
 
 
+@pytest.mark.slow  # a comparison with pycma over five seeds: 27-55 s on 2 cores at 2 GHz
 def test_rastrigin_solved_from_every_seed_within_2x_of_pycma_bipop():
     """Multimodal: one CMA-ES of 16 ends in a local minimum on most seeds; restarts do not.
     Measured (2026-12-21): ours 2,880-51,200 evaluations, median 19,072; pycma 4,865-38,381, median
@@ -85,6 +86,7 @@ def test_rastrigin_solved_from_every_seed_within_2x_of_pycma_bipop():
     _compare(rastrigin, 4, -5.12, 5.12, 1e-3, 1e-3, 2.0)
 
 
+@pytest.mark.slow  # a comparison with pycma over five seeds: 27-55 s on 2 cores at 2 GHz
 def test_rotated_ellipsoid_solved_from_every_seed_as_pycma_bipop():
     """Unimodal and ill-conditioned: every seed solved, as by pycma, but at several times its
     evaluations. Four groups search side by side where one would do, and each is the tutorial's
