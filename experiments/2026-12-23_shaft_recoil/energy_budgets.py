@@ -49,28 +49,15 @@ def _report_model(prob: problem.Problem) -> model.Built:
     )
 
 
-def _head(built: model.Built, d: mujoco.MjData, qpos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The clubhead point `r_c` at `qpos` and its (3, nv) Jacobian."""
-    m = built.mj
-    d.qpos[:] = qpos
-    mujoco.mj_kinematics(m, d)
-    mujoco.mj_comPos(m, d)
-    distal = m.body("club_distal").id
-    point = d.xpos[distal] + d.xmat[distal].reshape(3, 3)[:, 2] * built.head_depth
-    jac = np.zeros((3, m.nv))
-    mujoco.mj_jac(m, d, jac, None, point, distal)
-    return point, jac
-
-
-def head_arc(prob: problem.Problem, traj: tuple, t_impact: float) -> list[dict]:
-    """The clubhead point's position, velocity and path angle (deg) every ARC_S around impact."""
+def head_arc(built: model.Built, traj: tuple, t_impact: float) -> list[dict]:
+    """The clubhead point's position, velocity and path angle (deg) every ARC_S around impact, on
+    the report's model `built`."""
     rows, qpos, qvel = traj
-    built = _report_model(prob)
     d = mujoco.MjData(built.mj)
     out = []
     for dt in np.arange(*ARC_S):
         k = int(np.argmin(np.abs(rows[:, 0] - (t_impact + dt))))
-        point, jac = _head(built, d, qpos[k])
+        point, jac = contributions.head_jacobian(built, d, qpos[k])
         v = jac @ qvel[k]
         out.append(
             {
@@ -83,14 +70,14 @@ def head_arc(prob: problem.Problem, traj: tuple, t_impact: float) -> list[dict]:
     return out
 
 
-def impact_columns(prob: problem.Problem, traj: tuple, t_impact: float) -> dict:
+def impact_columns(built: model.Built, traj: tuple, t_impact: float) -> dict:
     """Each joint's column of the clubhead point's Jacobian at the step after impact (m/s per
-    rad/s: where that joint alone would move the head) and the joint's speed then (rad/s)."""
+    rad/s: where that joint alone would move the head) and the joint's speed then (rad/s), on the
+    report's model `built`."""
     rows, qpos, qvel = traj
-    built = _report_model(prob)
     m, d = built.mj, mujoco.MjData(built.mj)
     k, _ = contributions.bracket(rows[:, 0], t_impact)
-    point, jac = _head(built, d, qpos[k])
+    _, jac = contributions.head_jacobian(built, d, qpos[k])
     return {
         m.joint(m.dof_jntid[i]).name: {
             "column": [round(float(x), 4) for x in jac[:, i]],
@@ -105,6 +92,7 @@ def one_swing(cfg: config.Config, genes: dict | None, tag: str) -> dict:
     prob = problem.make_problem(cfg)
     rep, traj = analysis.analyse(prob, _member(prob, genes))
     gx, gy, gz = rep["clubhead_velocity_mps"]
+    built = _report_model(prob)  # the model the report's trajectory was stepped on
     return {
         "tag": tag,
         "report_fitness": rep["fitness"],
@@ -115,8 +103,8 @@ def one_swing(cfg: config.Config, genes: dict | None, tag: str) -> dict:
         "ball_m": [float(x) for x in prob.setup.built.ball],
         "energy_budget_j": rep["energy_budget_j"],
         "velocity_contribution_mps": rep["velocity_contribution_mps"],
-        "head_arc": head_arc(prob, traj, rep["impact_time_s"]),
-        "impact_columns": impact_columns(prob, traj, rep["impact_time_s"]),
+        "head_arc": head_arc(built, traj, rep["impact_time_s"]),
+        "impact_columns": impact_columns(built, traj, rep["impact_time_s"]),
     }
 
 

@@ -24,16 +24,23 @@ from ..physics.simulate import COL
 SOURCES = ("torso", "shoulder", "arm", "wrist", "shaft")
 
 
-def _split_at(built: model.Built, d: mujoco.MjData, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
-    """(5, 3): the clubhead point's velocity from each source at one state (m/s)."""
+def head_jacobian(built: model.Built, d: mujoco.MjData, qpos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The clubhead point `r_c` (the shaft line extended to the head's CM depth) at `qpos`, and its
+    (3, nv) point Jacobian: column `i` is where joint `i` alone moves it (m/s per rad/s)."""
     m = built.mj
-    d.qpos[:], d.qvel[:] = qpos, qvel
+    d.qpos[:] = qpos
     mujoco.mj_kinematics(m, d)
     mujoco.mj_comPos(m, d)
     distal = m.body("club_distal").id
     rc = d.xpos[distal] + d.xmat[distal].reshape(3, 3)[:, 2] * built.head_depth
     jacp = np.zeros((3, m.nv))
     mujoco.mj_jac(m, d, jacp, None, rc, distal)
+    return rc, jacp
+
+
+def _split_at(built: model.Built, d: mujoco.MjData, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
+    """(5, 3): the clubhead point's velocity from each source at one state (m/s)."""
+    _, jacp = head_jacobian(built, d, qpos)
     per_dof = jacp * qvel[None, :]  # (3, nv)
     out = np.zeros((len(SOURCES), 3))
     out[:4] = per_dof[:, :4].T
