@@ -163,25 +163,25 @@ class GeometryChoices:
 
     torso_tilt_deg: float = _f(30.0, "deg")
     shoulder_axis_pose: str = _f("top", "top/address", _one_of("top", "address"))
-    shoulder_axis_tilt_deg: float = _f(50.09, "deg from vertical", _in(0, 180))
-    shoulder_axis_azimuth_deg: float = _f(214.4, "deg from +x toward +y", _in(-360, 360))
-    top_arm_elevation_deg: float = _f(23.46, "deg", _in(-90, 90))
-    top_arm_azimuth_deg: float = _f(121.2, "deg from +x toward +y", _in(-360, 360))
+    shoulder_axis_tilt_deg: float = _f(45.32, "deg from vertical", _in(0, 180))
+    shoulder_axis_azimuth_deg: float = _f(219.7, "deg from +x toward +y", _in(-360, 360))
+    top_arm_elevation_deg: float = _f(0.9626, "deg", _in(-90, 90))
+    top_arm_azimuth_deg: float = _f(137.25, "deg from +x toward +y", _in(-360, 360))
     # the hinge the text fixes: along the face normal at the address (docs/model.md)
     wrist_axis_pose: str = _f("address", "top/address", _one_of("top", "address"))
     wrist_axis_deg: float = _f(
-        19.85, "deg: top, about the arm from Sz; address, from the face normal", _in(-360, 360)
+        0.5162, "deg: top, about the arm from Sz; address, from the face normal", _in(-360, 360)
     )
-    address_torso_deg: float = _f(100.3, "deg")
-    address_q_arm_deg: float = _f(98.21, "deg")  # the text: "approximately 90 deg at a normal address"
+    address_torso_deg: float = _f(94.07, "deg")
+    address_q_arm_deg: float = _f(67.88, "deg")  # the text: "approximately 90 deg at a normal address"
     # the wrist cocked at the address, the same way as at the top (Q_Wrist = 180 minus this); 0 is
     # the club in line with the arm. The default's is what stands the club at a driver's 58 deg lie
-    # with the sole flat (readings.cocked_for_lie; docs/model.md)
-    address_wrist_deg: float = _f(-1.3156, "deg", _in(-60, 60))
+    # with the sole flat (readings.cocked_for_lie; docs/model.md), to the digit the search was run on
+    address_wrist_deg: float = _f(-0.8164105442555183, "deg", _in(-60, 60))
     arm_rotation_sign: int = _f(-1, "+1/-1", _one_of(1, -1))
     club_loft_deg: float = _f(10.5, "deg", _in(0, 60))
     ball_height: float = _f(0.03, "m")
-    ball_offset: tuple[float, float, float] = _f([0.1308, 0.0, 0.0], "m")
+    ball_offset: tuple[float, float, float] = _f([0.0003621, 0.0, 0.0], "m")
 
 
 @dataclass(frozen=True)
@@ -235,13 +235,13 @@ class TimingSection:
     onsets and durations a search varies)."""
 
     # onset s, duration s per generator (torso, shoulder, arm, wrist): the default's speed optimum
-    # (make run from the driver's address with the wrist's stops, searched at RK4 0.5 ms and
-    # polished, 2026-12-22; the paper's: 0, 0.07, 0.17, 0.16 s)
+    # (make run: the restarts from a driver's address with the wrist's stops, searched at RK4 0.5 ms
+    # and polished, 2026-12-24; the paper's: 0, 0.07, 0.17, 0.16 s)
     onset: tuple[float, float, float, float] = _f(
-        [0.0503, 0.1315, 0.0753, 0.0769], "s", lambda v: min(v) >= 0
+        [0.014567, 0.084858, 0.053655, 0.0], "s", lambda v: min(v) >= 0
     )
     duration: tuple[float, float, float, float] = _f(
-        [0.3897, 0.3096, 0.0064, 0.1682], "s", lambda v: min(v) >= 0
+        [0.391953, 0.321307, 0.317513, 0.00069], "s", lambda v: min(v) >= 0
     )
     tm_scale: float = _f(1.0, "-", _pos)
     omega_scale: float = _f(1.0, "-", _pos)
@@ -315,7 +315,10 @@ class Ball:
 @dataclass(frozen=True)
 class Optimiser:
     objective: str = _f("speed", "a name in objectives.OBJECTIVES")
-    strategy: str = _f("ga", "a name in strategies.STRATEGIES")
+    # CMA-ES restarted side by side over the whole budget: on the default's reading the paper's GA
+    # ends in a slower basin from every seed tried (docs/results.md); configs that replicate the
+    # paper's GA say strategy = "ga"
+    strategy: str = _f("restarts", "a name in strategies.STRATEGIES")
     # the C engine by default: MJX compiles RK4 for a minute or more on a CPU (engines.py)
     engine: str = _f("native", "a name in engines.ENGINES")
     cma_sigma0: float = _f(0.3, "fraction of each variable's range (cmaes, restarts)", lambda v: 0 < v <= 1)
@@ -323,9 +326,10 @@ class Optimiser:
     cma_tol_x: float = _f(1e-5, "fraction of each variable's range (cmaes, restarts)", _pos)
     cma_tol_fun: float = _f(1e-3, "fitness units (cmaes, restarts)", _pos)
     # restarts.py: the population in restart_instances groups, one CMA-ES each; the run has
-    # converged once restart_agree searches ended within restart_agree_tol of the best
+    # converged once restart_agree searches ended within restart_agree_tol of the best (0: never,
+    # the whole budget runs)
     restart_instances: int = _f(4, "CMA-ES searches side by side (restarts)", lambda v: v >= 1)
-    restart_agree: int = _f(2, "searches (restarts)", lambda v: v >= 1)
+    restart_agree: int = _f(0, "searches (restarts; 0: off, the whole budget)", lambda v: v >= 0)
     restart_agree_tol: float = _f(0.02, "fitness units (restarts)", _nonneg)
     # the odd groups restart at the best member seen, at this step (0: every restart uniform)
     restart_near_best_sigma: float = _f(
@@ -334,8 +338,8 @@ class Optimiser:
     # the GA's Spread test: converged once every variable's spread is below this (0: off, the
     # default, so the paper's GA runs its whole budget as it always has)
     ga_spread_tol: float = _f(0.0, "fraction of each variable's range (ga; 0: off)", _nonneg)
-    population: int = _f(512, "-", lambda v: v >= 4)
-    generations: int = _f(100, "-", lambda v: v >= 1)
+    population: int = _f(64, "-", lambda v: v >= 4)  # the GA's 512 x 100 budget, as 64 x 800
+    generations: int = _f(800, "-", lambda v: v >= 1)
     elite: int = _f(4, "-", _nonneg)
     tournament: int = _f(3, "-", lambda v: v >= 1)
     crossover_rate: float = _f(0.9, "-", _in(0, 1))
@@ -345,9 +349,9 @@ class Optimiser:
     checkpoint_every: int = _f(10, "generations", lambda v: v >= 1)
     # stop once the best has gained no more than plateau_tolerance over plateau_generations
     # generations (0: run every generation; the generation count stays the ceiling)
-    plateau_generations: int = _f(
-        30, "generations", _nonneg
-    )  # 20 stopped a seed 0.75 m/s short (docs/strategies.md)
+    # 0 for the restarts, whose best waits hundreds of generations between basins; the GA's 30 (20
+    # stopped a seed 0.75 m/s short, docs/strategies.md)
+    plateau_generations: int = _f(0, "generations", _nonneg)
     plateau_tolerance: float = _f(0.01, "fitness units", _nonneg)
     onset_bounds: tuple[float, float] = _f([0.0, 0.25], "s")
     # the four onsets held fixed (torso, shoulder, arm, wrist; [] = all searched, -1 = that one

@@ -41,7 +41,13 @@ def test_a_linear_score_pools_to_its_value_at_the_member_and_the_copies_stay_in_
 
 @pytest.fixture(scope="module")
 def jittered(cfg, su):
-    opt = {"population": 6, "generations": 1, "timing_jitter_ms": 1.0, "timing_jitter_samples": 4}
+    opt = {
+        "strategy": "ga",
+        "population": 6,
+        "generations": 1,
+        "timing_jitter_ms": 1.0,
+        "timing_jitter_samples": 4,
+    }
     return problem.make_problem(config.merge(cfg, {"optimiser": opt}), su)
 
 
@@ -63,14 +69,17 @@ def test_each_engine_scores_a_member_as_the_mean_of_its_perturbed_swings(jittere
         assert float(mjx[0]) == pytest.approx(float(c[0]), abs=0.05 + 0.01 * abs(float(c[0])))
 
 
-def test_the_default_knife_edge_costs_fitness_under_a_millisecond_of_jitter(jittered):
-    """The default's optimum loses up to 27 m/s to one gene moved by 1 ms
-    (experiments/2026-12-23_timing_tolerance): a 1 ms jitter must cost it several m/s."""
+def test_jitter_costs_the_default_more_the_larger_it_is(jittered):
+    """The default's optimum loses at most 1.45 m/s to one gene moved by 1 ms (the report's
+    `timing_sensitivity`): the mean over a 1 ms jitter costs it some of that (0.64 m/s measured at
+    this Euler step), and half the jitter less (0.20)."""
     x0 = analysis.config_member(jittered)
     plain = problem.make_problem(config.merge(jittered.cfg, {"optimiser": {"timing_jitter_ms": 0.0}}))
-    assert (
-        native_search.evaluate(jittered, x0[None])[0][0] < native_search.evaluate(plain, x0[None])[0][0] - 3.0
-    )
+    half = problem.make_problem(config.merge(jittered.cfg, {"optimiser": {"timing_jitter_ms": 0.5}}))
+    unjittered = float(native_search.evaluate(plain, x0[None])[0][0])
+    cost = unjittered - float(native_search.evaluate(jittered, x0[None])[0][0])
+    cost_half = unjittered - float(native_search.evaluate(half, x0[None])[0][0])
+    assert 0.1 < cost < 1.5 and 0.0 < cost_half < cost
 
 
 @pytest.mark.parametrize(

@@ -12,7 +12,9 @@ from swing_mjx.search import native_search, problem, run
 
 @pytest.fixture(scope="module")
 def prob(cfg, su):
-    return problem.make_problem(config.merge(cfg, {"optimiser": {"population": 6, "generations": 2}}), su)
+    return problem.make_problem(
+        config.merge(cfg, {"optimiser": {"strategy": "ga", "population": 6, "generations": 2}}), su
+    )
 
 
 def test_the_c_engine_scores_a_population_as_mjx_does(prob, su, params):

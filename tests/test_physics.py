@@ -28,13 +28,13 @@ def test_mjx_matches_c_over_the_whole_downswing(both, s):
     """From the top to impact (past it the club keeps whirling and float32 drift grows)."""
     c = simulate.COL
     n = int(np.searchsorted(both[0][:, c["t"]], float(s.at_impact[c["t"]]))) + 1
-    # impact at ~0.35 s: most of the 0.4 s horizon is compared
-    assert bool(s.impact) and both[0][n - 1, c["t"]] > 0.3
+    # impact at 0.289 s: most of the downswing is compared
+    assert bool(s.impact) and both[0][n - 1, c["t"]] > 0.25
     rows, ref = both[0][:n], both[1][:n]
     q = slice(c["q_torso"], c["q_wrist"] + 1)
-    # degrees, float32 MJX vs float64 C: on the default 0.01 through 0.3 s; the difference grows as
-    # the arm whips into impact (0.058 at 0.376 s, 2026-12-22)
-    early = both[0][:n, c["t"]] <= 0.3
+    # degrees, float32 MJX vs float64 C: on the default 0.01 through 0.25 s; the difference grows
+    # as the arm whips into impact
+    early = both[0][:n, c["t"]] <= 0.25
     assert np.abs(rows[early, q] - ref[early, q]).max() < 0.02
     assert np.abs(rows[:, q] - ref[:, q]).max() < 0.1
     v = slice(c["v_x"], c["v_z"] + 1)

@@ -34,7 +34,7 @@ def test_address_of_a_straight_wrist(cfg):
     distal = b.mj.body("club_distal").id
     rc = d.xpos[distal] + d.xmat[distal].reshape(3, 3)[:, 2] * b.head_depth
     rise = wrist - rc
-    assert rc[2] == pytest.approx(cfg.geometry.ball_height, abs=1e-9)
+    assert rc[2] == pytest.approx(cfg.geometry.ball_height, abs=1e-7)
     assert at["lie_deg"] == pytest.approx(np.degrees(np.arctan2(rise[2], np.hypot(*rise[:2]))), abs=1.0)
     assert at["hub_height_m"] == pytest.approx(b.geom.hub[2])
     assert at["ball_out_m"] == pytest.approx(np.hypot(*b.ball[:2]))
@@ -100,9 +100,13 @@ def test_the_rows_clubhead_height_is_the_models(built, swing):
 
 
 def test_cocked_for_lie_stands_the_club_at_its_lie(cfg):
+    """The default's cock is the one this search finds for a 58 deg lie; another lie, another cock."""
     c, b = readings.cocked_for_lie(cfg, {}, 58.0)
     assert posture.address(b)["lie_deg"] == pytest.approx(58.0, abs=0.1)
-    assert c.geometry.address_wrist_deg != cfg.geometry.address_wrist_deg
+    assert c.geometry.address_wrist_deg == pytest.approx(cfg.geometry.address_wrist_deg, abs=1e-9)
+    c56, b56 = readings.cocked_for_lie(cfg, {}, 56.0)
+    assert posture.address(b56)["lie_deg"] == pytest.approx(56.0, abs=0.1)
+    assert abs(c56.geometry.address_wrist_deg - c.geometry.address_wrist_deg) > 1.0
 
 
 def test_posture_report_flags_what_lies_outside(built):

@@ -55,7 +55,10 @@ def test_stack_puts_readings_on_a_leading_axis(cfg, built):
 
 def test_unbuildable_readings_are_named(cfg):
     with pytest.raises(geometry.GeometryError, match="behind the golfer"):
-        readings.build_reading(cfg, {"shoulder_axis_azimuth_deg": 30.0, "top_arm_azimuth_deg": 200.0})
+        readings.build_reading(
+            cfg,
+            {"shoulder_axis_azimuth_deg": 30.0, "top_arm_azimuth_deg": 200.0, "top_arm_elevation_deg": 23.46},
+        )
 
 
 @pytest.mark.slow  # two compiles of the batched evaluation (~1 min on 2 cores): make test-all

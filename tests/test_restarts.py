@@ -112,6 +112,9 @@ def test_a_converged_search_restarts_and_counts_the_test_that_fired():
     assert agreed is not None and int(np.sum(st.restarts)) >= 2
     assert np.sum(np.asarray(st.finals) > -1e-6) >= 2
     assert np.allclose(st.best_x, 1.0, atol=1e-3)
+    # with agree = 0 the same run never stops on agreement: it spends its whole budget
+    never = restarts.params(jnp.full(3, -5.0), jnp.full(3, 5.0), 0.3, 32, 4, 0, 1e-6, 1e-9, 1e-8)
+    assert not bool(restarts.stops(st, never)[0])
 
 
 def _cma_run(f, n, pop, gens, tol_fun=1e-12, tol_x=1e-5):

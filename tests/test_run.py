@@ -203,7 +203,7 @@ def test_report_and_config_list(simulated, capsys):
         block = blocks[name.lstrip("[")] if name in blocks else blocks["[" + name]
         for k, f in config.keys(sec).items():
             assert f"\n{k} = " in block and f"# {f.metadata['unit']}" in block, (name, k)
-    assert "dt = 0.0002  # s" in text and "population = 512  # -" in text
+    assert "dt = 0.0002  # s" in text and "population = 64  # -" in text
 
 
 @pytest.mark.slow

@@ -18,7 +18,9 @@ go on exploring the whole box (measured on the default's swing in
 experiments/2026-12-22_restart_settings; off by default).
 
 The run has converged (`stops`, the test `Agreement`) once `agree` searches have ended within
-`agree_tol` of the best seen: the same optimum found from independent starts. Maximises.
+`agree_tol` of the best seen: the same optimum found from independent starts (`agree` = 0: never,
+so the whole budget is spent, for a landscape where two searches agree on an optimum that a third
+beats). Maximises.
 """
 
 from __future__ import annotations
@@ -200,6 +202,9 @@ def tell(state: RestartState, x: jax.Array, f: jax.Array, params: RestartParams)
 
 
 def stops(state: RestartState, params: RestartParams) -> jax.Array:
-    """`Agreement`: `agree` searches ended within `agree_tol` of the best seen."""
+    """`Agreement`: `agree` searches ended within `agree_tol` of the best seen (never where `agree`
+    is 0: the run spends its whole budget)."""
+    if params.agree == 0:
+        return jnp.zeros(1, bool)
     agreeing = jnp.sum(state.finals >= state.best_f - params.agree_tol)
     return jnp.stack([(agreeing >= params.agree) & jnp.isfinite(state.best_f)])
