@@ -102,3 +102,21 @@ def test_a_nan_member_is_never_the_polished_best():
     out = polish.local_cmaes(BOX, np.array([0.3, 0.5, 0.5]), 40, 0.1, 8, log=lambda s: None, fitness=fitness)
     assert np.isfinite(out["fitness"]) and out["x"][0] <= 0.5 and out["improved"]
     assert np.all(np.isfinite(out["history"]))
+
+
+def test_a_polish_whose_step_collapses_stops_with_its_best():
+    """On a sphere the local CMA-ES converges until its step falls below float32 (generation 354 at
+    these settings, in 10 dimensions); the polish then stops, says so, and never hands the fitness
+    a member that is not finite."""
+    box = SimpleNamespace(lo=np.zeros(10), hi=np.ones(10))
+    handed, lines = [], []
+
+    def fitness(x):
+        handed.append(bool(np.all(np.isfinite(x))))
+        return _sphere(np.full(10, 0.31))(x)
+
+    out = polish.local_cmaes(box, np.full(10, 0.3), 1000, 0.01, 32, log=lines.append, fitness=fitness)
+    assert all(handed) and len(handed) < 1 + 1000  # the start, then fewer generations than asked
+    assert any("collapsed" in line for line in lines)
+    assert np.allclose(out["x"], 0.31, atol=1e-4) and out["improved"]
+    assert len(out["history"]) == len(handed)

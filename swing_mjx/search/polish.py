@@ -50,8 +50,10 @@ def local_cmaes(
     fitness: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> dict:
     """A CMA-ES of `members` a generation centred on `x0` at step `sigma` (a fraction of each
-    gene's range), for `generations` generations: the best member seen (`x0` where none is
-    better), its fitness, the fitness of `x0` and each generation's best so far. `fitness` maps a
+    gene's range), for `generations` generations, or until its step has collapsed (a generation
+    that is no longer finite, which a long polish of a sharp optimum reaches in float32): the best
+    member seen (`x0` where none is better), its fitness, the fitness of `x0` and each generation's
+    best so far. `fitness` maps a
     population (P, n) to its fitness (P,); by default the problem's on the C engine."""
     if fitness is None:
 
@@ -68,6 +70,9 @@ def local_cmaes(
     best_x, best_f, history = np.asarray(x0, float), start_f, [start_f]
     for g in range(generations):
         x = np.asarray(ask(jax.random.fold_in(key, g), st, p), float)
+        if not np.all(np.isfinite(x)):  # the step has collapsed below float32: nothing more to draw
+            log(f"polish stopped at generation {g + 1}/{generations}: its step collapsed (converged)")
+            break
         f = np.asarray(fitness(x), float)
         st = tell(st, x, f, p)
         i = int(np.argmax(np.where(np.isfinite(f), f, -np.inf)))  # a NaN member is never the best
