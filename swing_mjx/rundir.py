@@ -7,8 +7,8 @@ the config and otherwise starts afresh the same way (what `make run` uses, so it
 after a config change). A run holds an exclusive lock on its directory while it works, so two runs
 never interleave their files. Every run
 directory gets `config.toml` (the whole config, rerunnable with `--config`) and `provenance.json`
-(package versions, git commit, command line, date, platform, the golfer file's hash), one entry
-per invocation, so a resumed run keeps the record of each part.
+(package versions, git commit, command line, date, platform, the CPU, the golfer file's hash), one
+entry per invocation, so a resumed run keeps the record of each part.
 """
 
 from __future__ import annotations
@@ -154,6 +154,28 @@ def sha256(path: str | Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
+VECTOR_FLAGS = ("avx512f", "avx2", "avx", "sse4_2")  # the widest first
+
+
+def cpu(cpuinfo: str | Path = "/proc/cpuinfo") -> dict:
+    """The processor a run ran on: its model name and the widest vector instruction set it has
+    (XLA's CPU code is built for it, so a search's float32 digits, and which basin a long search
+    ends in, can differ from one processor to another). `None` for each where the file is absent
+    (not Linux)."""
+    try:
+        text = Path(cpuinfo).read_text()
+    except OSError:
+        return {"model": None, "vector": None}
+    fields = dict(
+        (key.strip(), value.strip())
+        for key, _, value in (line.partition(":") for line in text.splitlines())
+        if key.strip() in ("model name", "flags")
+    )
+    flags = set(fields.get("flags", "").split())
+    widest = next((flag for flag in VECTOR_FLAGS if flag in flags), None)
+    return {"model": fields.get("model name"), "vector": widest}
+
+
 def provenance(cfg: config.Config, argv: list[str] | None = None) -> dict:
     """What ran, where and on what: enough to repeat it or to tell two results apart."""
     versions = {}
@@ -172,6 +194,7 @@ def provenance(cfg: config.Config, argv: list[str] | None = None) -> dict:
         "python": platform.python_version(),
         "platform": platform.platform(),
         "machine": platform.machine(),
+        "cpu": cpu(),
         "jax_backend": jax.default_backend(),
         "jax_devices": len(jax.devices()),
         "packages": versions,

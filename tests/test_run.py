@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from conftest import TINY
 
-from swing_mjx import cli, config, runtime
+from swing_mjx import cli, config, rundir, runtime
 from swing_mjx.outputs import report
 from swing_mjx.search import checkpoints, problem, run, stopping
 
@@ -77,6 +77,7 @@ def test_optimise_cli_writes_run_directory(tiny_cli_run, capsys):
         assert (out / name).exists(), name
     prov = json.loads((out / "provenance.json").read_text())["runs"]
     assert len(prov) == 1 and prov[0]["command"][1] == "optimise" and prov[0]["packages"]["jax"]
+    assert set(prov[0]["cpu"]) == {"model", "vector"}
     rows = list(csv.DictReader(open(out / "history.csv")))
     assert [int(r["generation"]) for r in rows] == [0, 1, 2, 3, 4]
     best = [float(r["best"]) for r in rows]
@@ -587,3 +588,17 @@ def test_cmaes_run_resumes_to_the_uninterrupted_result(tmp_path):
     assert np.array_equal(np.asarray(a["state"].cov), np.asarray(c["state"].cov))
     assert float(a["state"].sigma) != cfg.optimiser.cma_sigma0  # the step adapted
     assert np.all(np.diff(a["history"][:, 1]) >= 0)
+
+
+def test_the_provenance_names_the_cpu_and_its_widest_vector_set(tmp_path):
+    """Two processors of one family, read from cpuinfo files written by hand: the widest set is
+    named, not the first in the file; a machine with no cpuinfo gives None for both."""
+    info = tmp_path / "cpuinfo"
+    info.write_text(
+        "processor\t: 0\nmodel name\t: AMD EPYC\nflags\t\t: fpu sse4_2 avx avx2 fma avx512f avx512bw\n\n"
+        "processor\t: 1\nmodel name\t: AMD EPYC\nflags\t\t: fpu sse4_2 avx avx2 fma avx512f avx512bw\n"
+    )
+    assert rundir.cpu(info) == {"model": "AMD EPYC", "vector": "avx512f"}
+    info.write_text("model name\t: Intel(R) Xeon(R) CPU\nflags\t\t: fpu sse4_2 avx2 avx\n")
+    assert rundir.cpu(info) == {"model": "Intel(R) Xeon(R) CPU", "vector": "avx2"}
+    assert rundir.cpu(tmp_path / "absent") == {"model": None, "vector": None}
