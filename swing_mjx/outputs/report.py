@@ -269,6 +269,24 @@ def format_report(rep: dict) -> str:
     return "\n".join(lines)
 
 
+BEST_KNOWN_TOLERANCE = 0.01  # fitness units: a run this close to the best known has reached it
+
+
+def best_known_line(known: dict) -> str:
+    """The run's optimum against its problem's best known: reached, below it (another optimum: the
+    search's answer depends on its seed and its machine), or above it (a new best, to be earned)."""
+    head = (
+        f"best known         {known['search_fitness']:.3f} at the search's step, "
+        f"{known['report_fitness']:.3f} by the report ({known['date']}): "
+    )
+    below = known["below"]
+    if abs(below) <= BEST_KNOWN_TOLERANCE:
+        return head + "this run reached it"
+    if below > 0:
+        return head + f"this run ended {below:.3f} below it, in another optimum (docs/strategies.md)"
+    return head + f"this run is {-below:.3f} above it: earn it again (experiments/2026-12-22_best_known)"
+
+
 def format_result(result: dict) -> str:
     """An optimisation's result: its best swing's report, and for a validation run the recovered
     scales and the golfer fit's R^2."""
@@ -293,6 +311,8 @@ def format_result(result: dict) -> str:
             f"\npolish ({pol.get('method', 'adam')})     {pol['ga_fitness']:.3f} -> {pol['fitness']:.3f} "
             f"({pol['gain']:+.3f}{'' if pol['improved'] else ', the search kept'})"
         )
+    if result.get("best_known"):
+        text += "\n" + best_known_line(result["best_known"])
     if result.get("timing_jitter"):
         tj = result["timing_jitter"]
         text += (
