@@ -89,7 +89,7 @@ def test_a_run_says_where_it_ended_against_the_best_known(stored):
     assert reached["below"] == pytest.approx(0.004) and reached["report_fitness"] == stored.report_fitness
     assert report.best_known_line(reached).endswith("this run reached it")
     below = report.best_known_line(commands.against_best_known(cfg, stored.search_fitness - 0.093))
-    assert "this run ended 0.093 below it, in another optimum" in below
+    assert "this run ended 0.093 below it: another optimum, or a search stopped early" in below
     above = report.best_known_line(commands.against_best_known(cfg, stored.search_fitness + 0.05))
     assert "this run is 0.050 above it: earn it again" in above
     for override in ('shaft.flex="rigid"', "sim.dt=0.001", "optimiser.timing_jitter_ms=1.0"):

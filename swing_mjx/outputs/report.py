@@ -273,8 +273,9 @@ BEST_KNOWN_TOLERANCE = 0.01  # fitness units: a run this close to the best known
 
 
 def best_known_line(known: dict) -> str:
-    """The run's optimum against its problem's best known: reached, below it (another optimum: the
-    search's answer depends on its seed and its machine), or above it (a new best, to be earned)."""
+    """The run's optimum against its problem's best known: reached, below it (another optimum, since
+    the search's answer depends on its seed and its machine, or a search stopped before it
+    converged), or above it (a new best, to be earned)."""
     head = (
         f"best known         {known['search_fitness']:.3f} at the search's step, "
         f"{known['report_fitness']:.3f} by the report ({known['date']}): "
@@ -283,7 +284,10 @@ def best_known_line(known: dict) -> str:
     if abs(below) <= BEST_KNOWN_TOLERANCE:
         return head + "this run reached it"
     if below > 0:
-        return head + f"this run ended {below:.3f} below it, in another optimum (docs/strategies.md)"
+        return (
+            head
+            + f"this run ended {below:.3f} below it: another optimum, or a search stopped early (docs/strategies.md)"
+        )
     return head + f"this run is {-below:.3f} above it: earn it again (experiments/2026-12-22_best_known)"
 
 
