@@ -95,22 +95,6 @@ def _continue_line(e: runtime.Interrupted, out: Path | None, argv: list[str] | N
     return f"swing-mjx: stopped by {e.signame} {e.when}, checkpoint in {out}/: continue with `{_again(argv)}`"
 
 
-def against_best_known(cfg: config.Config, fitness: float) -> dict | None:
-    """How a run's optimum (`fitness` at the search's step) stands against the best-known optimum
-    of its problem (studies/best_known.py), so that a run that ended in another basin says so;
-    None where the problem has none, the search steps otherwise, or the fitness is a jittered mean."""
-    known_search = best_known.search_fitness_at(cfg)
-    if known_search is None or cfg.optimiser.timing_jitter_ms > 0:
-        return None
-    known = best_known.of(cfg)
-    return {
-        "search_fitness": known_search,
-        "report_fitness": known.report_fitness,
-        "date": known.date,
-        "below": known_search - fitness,
-    }
-
-
 def _result(
     prob: problem.Problem, res: dict, best: np.ndarray, fitness: float, rep: dict, polish: dict | None
 ) -> dict:
@@ -139,7 +123,7 @@ def _result(
         }
     if polish is not None:
         result["polish"] = {k: v for k, v in polish.items() if k != "x"}
-    known = against_best_known(prob.cfg, fitness)
+    known = best_known.standing(prob.cfg, fitness)
     if known is not None:
         result["best_known"] = known
     if prob.golfer is not None:

@@ -81,18 +81,17 @@ def test_a_run_says_where_it_ended_against_the_best_known(stored):
     """A run of the default's problem at the file's step is compared with it: reached within 0.01,
     below it (another optimum), or above it (to be earned again); another problem, another step or
     a jittered mean is not compared."""
-    from swing_mjx import commands
     from swing_mjx.outputs import report
 
     cfg = config.load(stored.config)
-    reached = commands.against_best_known(cfg, stored.search_fitness - 0.004)
+    reached = best_known.standing(cfg, stored.search_fitness - 0.004)
     assert reached["below"] == pytest.approx(0.004) and reached["report_fitness"] == stored.report_fitness
     assert report.best_known_line(reached).endswith("this run reached it")
-    below = report.best_known_line(commands.against_best_known(cfg, stored.search_fitness - 0.093))
+    below = report.best_known_line(best_known.standing(cfg, stored.search_fitness - 0.093))
     assert "this run ended 0.093 below it: another optimum, or a search stopped early" in below
-    above = report.best_known_line(commands.against_best_known(cfg, stored.search_fitness + 0.05))
+    above = report.best_known_line(best_known.standing(cfg, stored.search_fitness + 0.05))
     assert "this run is 0.050 above it: earn it again" in above
     for override in ('shaft.flex="rigid"', "sim.dt=0.001", "optimiser.timing_jitter_ms=1.0"):
-        assert commands.against_best_known(config.load(stored.config, [override]), 30.0) is None
+        assert best_known.standing(config.load(stored.config, [override]), 30.0) is None
     text = report.format_result({"report": {"impact": False, "status": "no_impact"}, "best_known": reached})
     assert "best known" in text and "this run reached it" in text

@@ -112,12 +112,34 @@ def of(cfg: config.Config, path: Path = PATH) -> BestKnown | None:
     return None if differences(cfg, best) else best
 
 
-def search_fitness_at(cfg: config.Config, path: Path = PATH) -> float | None:
-    """The best-known search fitness to compare `cfg`'s searches with: the file's where `cfg`'s
-    problem is the file's and its step (`sim.integrator`, `sim.dt`) the file's search step (either
-    engine: they agree to about 0.002 m/s); else None (another step ranks and scores otherwise)."""
+def at_search_step(cfg: config.Config, path: Path = PATH) -> BestKnown | None:
+    """The best-known optimum to compare `cfg`'s searches with: the file's where `cfg`'s problem is
+    the file's and its step (`sim.integrator`, `sim.dt`) the file's search step (either engine:
+    they agree to about 0.002 m/s); else None (another step ranks and scores otherwise)."""
     best = of(cfg, path)
     if best is None:
         return None
     same_step = (cfg.sim.integrator, cfg.sim.dt) == (best.search_step["integrator"], best.search_step["dt"])
-    return best.search_fitness if same_step else None
+    return best if same_step else None
+
+
+def search_fitness_at(cfg: config.Config, path: Path = PATH) -> float | None:
+    """`at_search_step`'s search fitness, or None."""
+    best = at_search_step(cfg, path)
+    return None if best is None else best.search_fitness
+
+
+def standing(cfg: config.Config, fitness: float, path: Path = PATH) -> dict | None:
+    """How a run's optimum (`fitness` at the search's step) stands against the best-known optimum
+    of its problem, so that a run that ended in another basin says so (best.json's `best_known`):
+    the file's search and report fitness, its date, and how far the run is `below` it. None where
+    `at_search_step` has none, or where the fitness is a jittered mean (not the file's score)."""
+    best = at_search_step(cfg, path)
+    if best is None or cfg.optimiser.timing_jitter_ms > 0:
+        return None
+    return {
+        "search_fitness": best.search_fitness,
+        "report_fitness": best.report_fitness,
+        "date": best.date,
+        "below": best.search_fitness - fitness,
+    }
