@@ -13,7 +13,7 @@ import numpy as np
 from . import config, distributed, rundir, runtime
 from .measures import objectives
 from .outputs import analysis, export, pages, plots, report, swingfiles
-from .search import checkpoints, cmaes, engines, problem, run
+from .search import checkpoints, engines, problem, restarts, run
 from .studies import best_known
 
 
@@ -64,7 +64,16 @@ def _polish(prob: problem.Problem, best: np.ndarray) -> dict | None:
             f" at {opt.polish_sigma:g} of each range, on MuJoCo's C engine ..."
         )
         out = polish.local_cmaes(
-            prob, best, steps, opt.polish_sigma, opt.polish_members, int(opt.seed), log=_log
+            prob,
+            best,
+            steps,
+            opt.polish_sigma,
+            opt.polish_members,
+            int(opt.seed),
+            log=_log,
+            patience=int(opt.polish_patience),  # 0: the whole budget, no test read
+            tol_fun=opt.cma_tol_fun if opt.polish_patience > 0 else None,
+            tol_x=opt.cma_tol_x,
         )
     return {"method": opt.polish_method, **out}
 
@@ -114,7 +123,7 @@ def _result(
     }
     if hasattr(res["state"], "restarts"):  # restarts.py: how often each of Hansen's tests restarted a search
         counts = np.asarray(res["state"].restarts).tolist()
-        result["restarts"] = dict(zip(cmaes.STOP_TESTS, map(int, counts)))
+        result["restarts"] = dict(zip(restarts.RESTART_TESTS, map(int, counts)))
     if opt.timing_jitter_ms > 0:  # jitter.py: `fitness` is the mean over the perturbed swings
         result["timing_jitter"] = {
             "ms": float(opt.timing_jitter_ms),

@@ -331,6 +331,12 @@ class Optimiser:
     restart_instances: int = _f(4, "CMA-ES searches side by side (restarts)", lambda v: v >= 1)
     restart_agree: int = _f(0, "searches (restarts; 0: off, the whole budget)", lambda v: v >= 0)
     restart_agree_tol: float = _f(0.02, "fitness units (restarts)", _nonneg)
+    # the run has converged once restart_stood searches begun after the best last rose by more than
+    # restart_agree_tol have ended without raising it (0: never); experiments/2026-12-25_stop_rule
+    restart_stood: int = _f(0, "searches (restarts; 0: off)", lambda v: v >= 0)
+    # a search restarts once its best rose by no more than restart_agree_tol over this many
+    # generations (0: only on Hansen's tests); experiments/2026-12-25_stop_rule
+    restart_patience: int = _f(0, "generations (restarts; 0: off)", lambda v: v >= 0)
     # the odd groups restart at the best member seen, at this step (0: every restart uniform)
     restart_near_best_sigma: float = _f(
         0.0, "fraction of each variable's range (restarts)", lambda v: 0 <= v <= 1
@@ -369,6 +375,10 @@ class Optimiser:
     polish_steps: int = _f(200, "-", _nonneg)
     polish_sigma: float = _f(0.1, "fraction of each variable's range (cmaes)", lambda v: 0 < v <= 1)
     polish_members: int = _f(32, "- (cmaes)", lambda v: v >= 4)
+    # it stops early on Hansen's tests (at cma_tol_fun, cma_tol_x) or once its best rose by no more
+    # than cma_tol_fun over this many generations (0: neither, the whole budget);
+    # experiments/2026-12-25_stop_rule
+    polish_patience: int = _f(25, "generations (cmaes; 0: off)", _nonneg)
     polish_lr: float = _f(0.002, "s (adam)", _pos)
     # the fitness as a golfer repeats the swing (jitter.py, beyond the paper): each member scored
     # as the mean over timing_jitter_samples draws of N(0, timing_jitter_ms) on its onsets and

@@ -1,7 +1,7 @@
 """The process a command runs in: one XLA host device per core, XLA's compilation cache between
 commands, the memory a population needs against what the machine has, and SIGTERM/SIGINT caught
 so that a run stops between generations (or at once while it writes its results) with its
-checkpoint written. Light to import: JAX loads inside the functions that need it, so the command
+checkpoint written, and a line every few seconds while a long compile would print nothing. Light to import: JAX loads inside the functions that need it, so the command
 line can call it before the input is known to be good."""
 
 from __future__ import annotations
@@ -9,6 +9,9 @@ from __future__ import annotations
 import os
 import signal
 import threading
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 
@@ -123,3 +126,23 @@ class Signals:
     def __exit__(self, *exc) -> None:
         for sig, h in self.old.items():
             signal.signal(sig, h)
+
+
+@contextmanager
+def heartbeat(log: Callable[[str], None], what: str, every: float = 10.0) -> Iterator[None]:
+    """While the block runs, a line to `log` every `every` seconds: `what` and the seconds so far,
+    so a compile that takes minutes is never a silence longer than `every`. None after the block."""
+    done = threading.Event()
+    t0 = time.monotonic()
+
+    def beat() -> None:
+        while not done.wait(every):
+            log(f"  ... {what}: {time.monotonic() - t0:.0f} s so far")
+
+    thread = threading.Thread(target=beat, daemon=True)
+    thread.start()
+    try:
+        yield
+    finally:
+        done.set()
+        thread.join()

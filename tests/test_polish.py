@@ -120,3 +120,60 @@ def test_a_polish_whose_step_collapses_stops_with_its_best():
     assert any("collapsed" in line for line in lines)
     assert np.allclose(out["x"], 0.31, atol=1e-4) and out["improved"]
     assert len(out["history"]) == len(handed)
+
+
+def _bowl(top, scale=10.0):
+    """A 10-D bowl whose top, 0 at `top`, is known by hand; a start 0.15 away in every gene scores
+    -2.25, about what a polish gains at most on the swing."""
+    return lambda x: -scale * np.sum((np.asarray(x) - top) ** 2, axis=1)
+
+
+def test_the_polish_stops_on_its_own_tests_only_once_it_has_the_top():
+    """With the config's stopping (Hansen's tests at cma_tol_fun 1e-3, a patience of 25), the
+    polish ends before its budget and within the tolerance of the known top, from every seed; a
+    rule that stops at the first generation gaining less than 0.5 ends short of it, so the check
+    can fail."""
+    box = SimpleNamespace(lo=np.zeros(10), hi=np.ones(10))
+    top = np.linspace(0.3, 0.7, 10)
+    for seed in range(3):
+        out = polish.local_cmaes(
+            box,
+            top + 0.15,
+            300,
+            0.1,
+            32,
+            seed,
+            log=lambda s: None,
+            fitness=_bowl(top),
+            patience=25,
+            tol_fun=1e-3,
+        )
+        assert out["stopped"] is not None and out["generations_run"] < 300
+        assert out["fitness"] >= -1e-3, out
+    eager = polish.local_cmaes(
+        box, top + 0.15, 300, 0.1, 32, 0, log=lambda s: None, fitness=_bowl(top), patience=1, tol_fun=0.5
+    )
+    assert eager["stopped"].startswith("no gain") and eager["fitness"] < -0.1
+
+
+def test_a_polish_started_at_the_top_stops_after_its_patience_and_keeps_the_start():
+    box = SimpleNamespace(lo=np.zeros(10), hi=np.ones(10))
+    top = np.linspace(0.3, 0.7, 10)
+    lines: list[str] = []
+    out = polish.local_cmaes(
+        box, top, 300, 0.1, 32, log=lines.append, fitness=_bowl(top), patience=25, tol_fun=1e-3
+    )
+    assert out["generations_run"] == 25 and out["stopped"] == "no gain above 0.001 in 25 generations"
+    assert np.array_equal(out["x"], top) and not out["improved"]
+    assert (
+        lines[-1]
+        == "polish stopped after generation 25/300: no gain above 0.001 in 25 generations (converged)"
+    )
+
+
+def test_without_a_tolerance_the_polish_spends_its_budget():
+    """tol_fun None (the experiments' records before the rule): no test is read, the budget runs."""
+    box = SimpleNamespace(lo=np.zeros(10), hi=np.ones(10))
+    top = np.linspace(0.3, 0.7, 10)
+    out = polish.local_cmaes(box, top, 40, 0.1, 32, log=lambda s: None, fitness=_bowl(top))
+    assert out["generations_run"] == 40 and out["stopped"] is None

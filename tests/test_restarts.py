@@ -198,3 +198,70 @@ def test_the_odd_groups_restart_at_the_best_seen_where_asked():
     off = restarts.params(lo, hi, 0.3, 32, 4, 2, 1e-6, 1e-9, 1e-8)
     plain = restarts.tell(st, x, -sphere(x), off)
     assert np.allclose(np.asarray(plain.sigma)[restarted], 0.3)
+
+
+def _run_to_stop(f, n, lo, hi, seed, pop=32, agree=0, stood=0, tol=0.02, max_gens=2000):
+    """A restarts run on `f` (maximised) until its own tests hold: (generation, best, state)."""
+    p = restarts.params(jnp.full(n, lo), jnp.full(n, hi), 0.3, pop, 4, agree, tol, 1e-9, 1e-6, stood=stood)
+    key = jax.random.PRNGKey(seed)
+    st = restarts.init(key, p, pop)
+    st = restarts.tell(st, st.pop, f(st.pop), p)
+    step = jax.jit(lambda k, st: restarts.tell(st, x := restarts.ask(k, st, p), f(x), p))
+    held = jax.jit(lambda st: jnp.any(restarts.stops(st, p)))
+    for g in range(1, max_gens):
+        st = step(jax.random.fold_in(key, g), st)
+        if bool(held(st)):
+            return g, float(st.best_f), st
+    return None, float(st.best_f), st
+
+
+def test_stood_counts_only_the_searches_begun_after_the_best_rose():
+    """On a flat fitness the best rises once, at the first generation, and every search ends on
+    TolFun after `flat` generations: the first four began with the best, so they do not count; the
+    next four did, so `stood` = 4 holds after 2 x flat generations, 5 after 3 x flat."""
+    flat_f = lambda x: jnp.zeros(x.shape[0])  # noqa: E731
+    flat, _ = cmaes.lookback(2, 8)
+    for stood, gens in ((4, 2 * flat), (5, 3 * flat)):
+        g, _, st = _run_to_stop(flat_f, 2, -1.0, 1.0, 0, stood=stood)
+        assert g == gens - 1 and int(st.stood) >= stood and int(st.rise_gen) == 1  # g counts from 0
+
+
+def _two_peaks(x):
+    """Maximised, 2-D in [-5, 5]: a broad hill of 1.0 at (2, 2) and a narrow peak of 1.5 at (-3, -3.5)
+    (above 1.0 within 1 of its top): most searches end on the hill, so early stops lose the peak."""
+    hill = 1.0 - jnp.sum((x - jnp.array([2.0, 2.0])) ** 2, axis=-1) / 16
+    peak = 1.5 - jnp.sum((x - jnp.array([-3.0, -3.5])) ** 2, axis=-1) / 2
+    return jnp.maximum(hill, peak)
+
+
+def test_stood_stops_only_once_it_has_the_known_answer():
+    """The rule a default may use must not stop before the answer: `stood` = 10 ends at the peak
+    (1.5) from seeds 0-7, each before its budget. `stood` = 1 and two agreeing searches stop on
+    the hill from some seed (seeds 2 and 7 measured on 2026-12-25), so the check can fail."""
+    for seed in range(8):
+        g, best, _ = _run_to_stop(_two_peaks, 2, -5.0, 5.0, seed, stood=10)
+        assert g is not None and best > 1.5 - 1e-3, (seed, g, best)
+    eager = [_run_to_stop(_two_peaks, 2, -5.0, 5.0, s, stood=1)[1] for s in range(8)]
+    agreed = [_run_to_stop(_two_peaks, 2, -5.0, 5.0, s, agree=2)[1] for s in range(8)]
+    assert min(eager) < 1.49 and min(agreed) < 1.49
+
+
+def test_no_gain_restarts_a_search_whose_best_has_settled_to_the_runs_resolution():
+    """A fitness whose whole range is below agree_tol: each group's best rises once, at its first
+    generation, so with patience 30 every group restarts on NoGain 30 generations later and not
+    before (while Hansen's tests at tol_fun 1e-12 would refine on); patience 0 keeps it searching."""
+    tiny = lambda x: -1e-3 * jnp.sum((x - 0.3) ** 2, axis=-1)  # noqa: E731
+    for patience, want in ((30, 4), (0, 0)):
+        p = restarts.params(
+            jnp.full(2, -1.0), jnp.full(2, 1.0), 0.3, 32, 4, 0, 0.02, 1e-12, 1e-12, patience=patience
+        )
+        key = jax.random.PRNGKey(0)
+        st = restarts.init(key, p, 32)
+        st = restarts.tell(st, st.pop, tiny(st.pop), p)
+        step = jax.jit(lambda k, st: restarts.tell(st, x := restarts.ask(k, st, p), tiny(x), p))
+        counts = []
+        for g in range(1, 31):  # the first generation (age 1) was told above
+            st = step(jax.random.fold_in(key, g), st)
+            counts.append(int(st.restarts[restarts.RESTART_TESTS.index("NoGain")]))
+        assert counts[-2] == 0 and counts[-1] == want, (patience, counts[-3:])
+        assert int(np.sum(st.restarts)) == want  # no Hansen test fired first

@@ -2,6 +2,7 @@
 
 import csv
 import json
+import time
 
 import numpy as np
 import pytest
@@ -602,3 +603,15 @@ def test_the_provenance_names_the_cpu_and_its_widest_vector_set(tmp_path):
     info.write_text("model name\t: Intel(R) Xeon(R) CPU\nflags\t\t: fpu sse4_2 avx2 avx\n")
     assert rundir.cpu(info) == {"model": "Intel(R) Xeon(R) CPU", "vector": "avx2"}
     assert rundir.cpu(tmp_path / "absent") == {"model": None, "vector": None}
+
+
+def test_a_long_block_is_never_silent_and_the_heartbeat_stops_with_it():
+    """runtime.heartbeat (around every cold compile): a line at least every `every` seconds while
+    the block runs, naming it, and none once it has ended."""
+    lines: list[str] = []
+    with runtime.heartbeat(lines.append, "compiling", every=0.05):
+        time.sleep(0.3)
+    n = len(lines)
+    time.sleep(0.2)
+    assert n >= 2 and len(lines) == n
+    assert all(line.startswith("  ... compiling: ") and line.endswith(" s so far") for line in lines)

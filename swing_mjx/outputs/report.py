@@ -315,6 +315,8 @@ def format_result(result: dict) -> str:
             f"\npolish ({pol.get('method', 'adam')})     {pol['ga_fitness']:.3f} -> {pol['fitness']:.3f} "
             f"({pol['gain']:+.3f}{'' if pol['improved'] else ', the search kept'})"
         )
+        if pol.get("stopped"):  # cut short by its own tests (polish.local_cmaes)
+            text += f", stopped after generation {pol['generations_run']}: {pol['stopped']}"
     if result.get("best_known"):
         text += "\n" + best_known_line(result["best_known"])
     if result.get("timing_jitter"):

@@ -41,6 +41,8 @@ RESUMABLE_KEYS = (
     "optimiser.checkpoint_every",
     "optimiser.plateau_generations",
     "optimiser.plateau_tolerance",
+    "optimiser.restart_agree",  # the restarts' own tests read their state, which counts whatever
+    "optimiser.restart_stood",  # these say (restarts.py)
 )
 
 

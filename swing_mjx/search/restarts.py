@@ -6,9 +6,12 @@ CMA-ES settles on one of them, and which one depends on the seed. Restarts are t
 (Auger & Hansen 2005, IPOP; Hansen 2009, BIPOP). Those grow the population at each restart, which
 would change the evaluation's shape and recompile it; here the population's shape never changes.
 The `P` members are `instances` groups of `lambda = P / instances`, one CMA-ES each (`vmap`). After
-every generation each group's stopping tests (`cmaes.stops`) are read; a group where one holds
-records its best (`finals`, the highest `FINALS` kept), counts the test that fired (`restarts`, in
-`cmaes.STOP_TESTS` order) and starts again from a uniform mean at the initial step
+every generation each group's stopping tests (`cmaes.stops`) are read, and with `patience` > 0
+`NoGain`: the group's best has not risen by more than `agree_tol` over its last `patience`
+generations (its search has settled on an optimum to the run's own resolution, where Hansen's
+tests at `tol_fun` would go on refining it: experiments/2026-12-25_stop_rule). A group where one
+holds records its best (`finals`, the highest `FINALS` kept), counts the test that fired
+(`restarts`, in `RESTART_TESTS` order) and starts again from a uniform mean at the initial step
 (`cmaes.restarted`), drawn from the state's own key, so a run is a pure function of its seed and
 resumes to the same result.
 
@@ -17,10 +20,15 @@ best member seen, at that step, instead: a hop to the optima near the best, whil
 go on exploring the whole box (measured on the default's swing in
 experiments/2026-12-22_restart_settings; off by default).
 
-The run has converged (`stops`, the test `Agreement`) once `agree` searches have ended within
-`agree_tol` of the best seen: the same optimum found from independent starts (`agree` = 0: never,
-so the whole budget is spent, for a landscape where two searches agree on an optimum that a third
-beats). Maximises.
+The run has converged (`stops`) on either of two tests, each off at 0:
+- `Agreement`: `agree` searches have ended within `agree_tol` of the best seen, the same optimum
+  found from independent starts. On the default's swing two searches agree on a 37.4 m/s basin
+  that a later search beats by 1 m/s (experiments/2026-12-24_restarts_on_row3), so it is off there.
+- `Stood`: `stood` searches that began after the best last rose by more than `agree_tol` have
+  ended without raising it again: the best has held against that many fresh, independent
+  searches. A search that began before the rise, the one that found the best among them, does not
+  count. Measured over seeds 0-9 of the default in experiments/2026-12-25_stop_rule.
+Maximises.
 """
 
 from __future__ import annotations
@@ -33,7 +41,8 @@ import jax.numpy as jnp
 from . import cmaes
 
 FINALS = 32  # the best ends of converged searches kept (the highest)
-STOP_TESTS = ("Agreement",)
+STOP_TESTS = ("Agreement", "Stood")
+RESTART_TESTS = (*cmaes.STOP_TESTS, "NoGain")  # what restarts a search
 
 
 @jax.tree_util.register_dataclass
@@ -46,6 +55,8 @@ class RestartParams:
     )  # the odd groups' restarts: at the best seen, this step (0: uniform, as the even)
     instances: int = field(default=4, metadata=dict(static=True))
     agree: int = field(default=2, metadata=dict(static=True))
+    stood: int = field(default=0, metadata=dict(static=True))
+    patience: int = field(default=0, metadata=dict(static=True))
 
 
 @jax.tree_util.register_dataclass
@@ -67,8 +78,13 @@ class RestartState:
     recent_median: jax.Array  # (K, history)
     search_best_x: jax.Array  # (K, n) each group's best since its last restart
     search_best_f: jax.Array  # (K,)
-    restarts: jax.Array  # (len(cmaes.STOP_TESTS),) restarts, by the test that fired
+    restarts: jax.Array  # (len(RESTART_TESTS),) restarts, by the test that fired
     finals: jax.Array  # (FINALS,) the highest bests of converged searches, ascending
+    rise_f: jax.Array  # the best when it last rose by more than agree_tol (`Stood`)
+    rise_gen: jax.Array  # the generations told by then
+    stood: jax.Array  # searches begun after that rise and ended since, none raising it
+    search_rise_f: jax.Array  # (K,) each group's best when it last rose by more than agree_tol (`NoGain`)
+    search_rise_age: jax.Array  # (K,) the group's age then
 
 
 _GROUP_FIELDS = ("mean", "sigma", "cov", "p_sigma", "p_c", "age", "recent_best", "recent_median")
@@ -85,6 +101,8 @@ def params(
     tol_x: float,
     tol_fun: float,
     near_best_sigma: float = 0.0,
+    stood: int = 0,
+    patience: int = 0,
 ) -> RestartParams:
     cma = cmaes.params(lo, hi, sigma0, pop // instances, tol_x, tol_fun)
     return RestartParams(
@@ -93,6 +111,8 @@ def params(
         near_best_sigma=jnp.asarray(near_best_sigma),
         instances=instances,
         agree=agree,
+        stood=stood,
+        patience=patience,
     )
 
 
@@ -139,8 +159,13 @@ def init(key: jax.Array, params: RestartParams, pop_size: int) -> RestartState:
         **{k: getattr(g, k) for k in _GROUP_FIELDS},
         search_best_x=g.best_x,
         search_best_f=g.best_f,
-        restarts=jnp.zeros(len(cmaes.STOP_TESTS), jnp.int32),
+        restarts=jnp.zeros(len(RESTART_TESTS), jnp.int32),
         finals=jnp.full(FINALS, -jnp.inf, dt),
+        rise_f=jnp.full((), -jnp.inf, dt),
+        rise_gen=jnp.zeros((), jnp.int32),
+        stood=jnp.zeros((), jnp.int32),
+        search_rise_f=jnp.full((params.instances,), -jnp.inf, dt),
+        search_rise_age=jnp.zeros((params.instances,), jnp.int32),
     )
 
 
@@ -177,7 +202,14 @@ def tell(state: RestartState, x: jax.Array, f: jax.Array, params: RestartParams)
     told = jax.vmap(cmaes.tell, in_axes=(0, 0, 0, None))(
         g, x.reshape(params.instances, -1, n), f.reshape(params.instances, -1), params.cma
     )
-    fired = jax.vmap(cmaes.stops, in_axes=(0, None))(told, params.cma)  # (K, tests)
+    hansen = jax.vmap(cmaes.stops, in_axes=(0, None))(told, params.cma)  # (K, tests)
+    s_rose = told.best_f > state.search_rise_f + params.agree_tol
+    s_rise_f = jnp.where(s_rose, told.best_f, state.search_rise_f)
+    s_rise_age = jnp.where(s_rose, told.age, state.search_rise_age)
+    no_gain = (
+        (params.patience > 0) & (told.age - s_rise_age >= params.patience) & (told.age >= params.cma.flat)
+    )
+    fired = jnp.concatenate([hansen, no_gain[:, None]], axis=1)  # RESTART_TESTS
     done = jnp.any(fired, axis=1)
     first = jax.nn.one_hot(jnp.argmax(fired, axis=1), fired.shape[1], dtype=jnp.int32)
     restarts = state.restarts + jnp.sum(first * done[:, None], axis=0)
@@ -187,24 +219,36 @@ def tell(state: RestartState, x: jax.Array, f: jax.Array, params: RestartParams)
     fresh = _fresh_groups(told, jnp.stack(keys), state.best_x, params)
     i = jnp.argmax(f)
     better = f[i] > state.best_f
+    best_f = jnp.where(better, f[i], state.best_f)
+    gen = state.gen + 1
+    rose = best_f > state.rise_f + params.agree_tol
+    rise_gen = jnp.where(rose, gen, state.rise_gen)
+    fresh_ended = done & (gen - told.age + 1 > rise_gen)  # began after the rise: told.age generations ago
+    stood = jnp.where(rose, 0, state.stood) + jnp.sum(fresh_ended)
     return _with_groups(
         state,
         _where_groups(done, fresh, told),
         pop=x,
         fit=f,
         best_x=jnp.where(better, x[i], state.best_x),
-        best_f=jnp.where(better, f[i], state.best_f),
-        gen=state.gen + 1,
+        best_f=best_f,
+        gen=gen,
         key=key,
         restarts=restarts,
         finals=finals,
+        rise_f=jnp.where(rose, best_f, state.rise_f),
+        rise_gen=rise_gen,
+        stood=stood.astype(state.stood.dtype),
+        search_rise_f=jnp.where(done, -jnp.inf, s_rise_f),
+        search_rise_age=jnp.where(done, 0, s_rise_age),
     )
 
 
 def stops(state: RestartState, params: RestartParams) -> jax.Array:
-    """`Agreement`: `agree` searches ended within `agree_tol` of the best seen (never where `agree`
-    is 0: the run spends its whole budget)."""
-    if params.agree == 0:
-        return jnp.zeros(1, bool)
+    """`Agreement`: `agree` searches ended within `agree_tol` of the best seen; `Stood`: `stood`
+    searches begun after the best's last rise have ended below it (module docstring). A test whose
+    count is 0 never holds; with both 0 the run spends its whole budget."""
     agreeing = jnp.sum(state.finals >= state.best_f - params.agree_tol)
-    return jnp.stack([(agreeing >= params.agree) & jnp.isfinite(state.best_f)])
+    agreed = (params.agree > 0) & (agreeing >= params.agree)
+    held = (params.stood > 0) & (state.stood >= params.stood)
+    return jnp.stack([agreed, held]) & jnp.isfinite(state.best_f)

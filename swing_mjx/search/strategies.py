@@ -80,6 +80,8 @@ def _restart_params(opt: config.Optimiser, lo, hi) -> restarts.RestartParams:
         opt.cma_tol_x,
         opt.cma_tol_fun,
         opt.restart_near_best_sigma,
+        int(opt.restart_stood),
+        int(opt.restart_patience),
     )
 
 
@@ -112,7 +114,8 @@ STRATEGIES = {
         Strategy(
             "restarts",
             "CMA-ES restarted side by side: optimiser.restart_instances searches in one population, "
-            "each restarting on Hansen's tests, stopped when optimiser.restart_agree of them agree",
+            "each restarting on Hansen's tests, stopped when optimiser.restart_agree of them agree or the best "
+            "has stood through optimiser.restart_stood fresh searches",
             _restart_params,
             restarts.init,
             restarts.ask,

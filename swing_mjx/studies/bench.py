@@ -30,7 +30,7 @@ import jax.numpy as jnp
 import mujoco
 import numpy as np
 
-from .. import config
+from .. import config, runtime
 from ..physics import controls, native
 from ..search import optimiser, problem, run
 
@@ -62,7 +62,9 @@ def ratio(mjx: dict, c_engine: dict) -> float | None:
     return None if difference < noise else mjx["steps_per_s"] / c_engine["steps_per_s"]
 
 
-def mjx_eval(prob: problem.Problem, pop: int, repeats: int = REPEATS) -> dict:
+def mjx_eval(
+    prob: problem.Problem, pop: int, repeats: int = REPEATS, log: Callable[[str], None] = lambda s: None
+) -> dict:
     shard = problem.population_sharding(pop)
     x = _pop(jax.random.PRNGKey(pop), prob, pop)
     if shard is not None:
@@ -70,7 +72,8 @@ def mjx_eval(prob: problem.Problem, pop: int, repeats: int = REPEATS) -> dict:
     f = jax.jit(problem.batch_evaluate(prob, pop))
     base = prob.default_params
     t0 = time.perf_counter()
-    jax.block_until_ready(f(x, base))
+    with runtime.heartbeat(log, f"compiling MJX's evaluation at P={pop}"):
+        jax.block_until_ready(f(x, base))
     first = time.perf_counter() - t0
     timed = _times(lambda: jax.block_until_ready(f(x, base)), repeats)
     sec, steps = timed["seconds"], prob.setup.n_steps
@@ -241,7 +244,7 @@ def run_bench(
     prob = problem.make_problem(cfg)
     res = _header(prob)
     for p in pops:
-        res["mjx"].append(mjx_eval(prob, p))
+        res["mjx"].append(mjx_eval(prob, p, log=log))
         log(_line("mjx", res["mjx"][-1]))
         if native_max is None or p <= native_max:
             res["native"].append(native_eval(prob, p))
@@ -258,7 +261,8 @@ def run_bench(
     res["repeats"] = REPEATS
     res["horizon_scaling"] = _horizons(cfg, [0.1, 0.4] if quick else [0.1, 0.2, 0.4], log)
     log("compile: cold and warm (persistent cache), fresh processes ...")
-    res["compile"] = compile_times(path, overrides or [], 64)
+    with runtime.heartbeat(log, "the compile's fresh processes"):
+        res["compile"] = compile_times(path, overrides or [], 64)
     res["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     return res
 
