@@ -71,8 +71,9 @@ def _polish(prob: problem.Problem, best: np.ndarray) -> dict | None:
             opt.polish_members,
             int(opt.seed),
             log=_log,
-            patience=int(opt.polish_patience),  # 0: the whole budget, no test read
-            tol_fun=opt.cma_tol_fun if opt.polish_patience > 0 else None,
+            tests=bool(opt.polish_tests),
+            patience=int(opt.polish_patience),
+            tol_fun=opt.cma_tol_fun,
             tol_x=opt.cma_tol_x,
         )
     return {"method": opt.polish_method, **out}

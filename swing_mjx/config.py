@@ -375,10 +375,11 @@ class Optimiser:
     polish_steps: int = _f(200, "-", _nonneg)
     polish_sigma: float = _f(0.1, "fraction of each variable's range (cmaes)", lambda v: 0 < v <= 1)
     polish_members: int = _f(32, "- (cmaes)", lambda v: v >= 4)
-    # it stops early on Hansen's tests (at cma_tol_fun, cma_tol_x) or once its best rose by no more
-    # than cma_tol_fun over this many generations (0: neither, the whole budget);
-    # experiments/2026-12-25_stop_rule
-    polish_patience: int = _f(25, "generations (cmaes; 0: off)", _nonneg)
+    # it stops where Hansen's tests hold for it (at cma_tol_fun, cma_tol_x), and with a patience once
+    # its best rose by no more than cma_tol_fun over that many generations (0: off; a stall is no
+    # sign of the end here: experiments/2026-12-25_stop_rule)
+    polish_tests: bool = _f(True, "true/false (cmaes)")
+    polish_patience: int = _f(0, "generations (cmaes; 0: off)", _nonneg)
     polish_lr: float = _f(0.002, "s (adam)", _pos)
     # the fitness as a golfer repeats the swing (jitter.py, beyond the paper): each member scored
     # as the mean over timing_jitter_samples draws of N(0, timing_jitter_ms) on its onsets and

@@ -128,27 +128,17 @@ def _bowl(top, scale=10.0):
     return lambda x: -scale * np.sum((np.asarray(x) - top) ** 2, axis=1)
 
 
-def test_the_polish_stops_on_its_own_tests_only_once_it_has_the_top():
-    """With the config's stopping (Hansen's tests at cma_tol_fun 1e-3, a patience of 25), the
-    polish ends before its budget and within the tolerance of the known top, from every seed; a
-    rule that stops at the first generation gaining less than 0.5 ends short of it, so the check
-    can fail."""
+def test_hansens_tests_end_the_polish_only_once_it_has_the_top():
+    """With the config's stopping (Hansen's tests at cma_tol_fun 1e-3), the polish ends before its
+    budget and within the tolerance of the known top, from every seed; a rule that stops at the
+    first generation gaining less than 0.5 ends short of it, so the check can fail."""
     box = SimpleNamespace(lo=np.zeros(10), hi=np.ones(10))
     top = np.linspace(0.3, 0.7, 10)
     for seed in range(3):
         out = polish.local_cmaes(
-            box,
-            top + 0.15,
-            300,
-            0.1,
-            32,
-            seed,
-            log=lambda s: None,
-            fitness=_bowl(top),
-            patience=25,
-            tol_fun=1e-3,
+            box, top + 0.15, 300, 0.1, 32, seed, log=lambda s: None, fitness=_bowl(top), tests=True
         )
-        assert out["stopped"] is not None and out["generations_run"] < 300
+        assert out["stopped"] in ("TolFun", "TolHistFun") and out["generations_run"] < 300
         assert out["fitness"] >= -1e-3, out
     eager = polish.local_cmaes(
         box, top + 0.15, 300, 0.1, 32, 0, log=lambda s: None, fitness=_bowl(top), patience=1, tol_fun=0.5
@@ -160,9 +150,7 @@ def test_a_polish_started_at_the_top_stops_after_its_patience_and_keeps_the_star
     box = SimpleNamespace(lo=np.zeros(10), hi=np.ones(10))
     top = np.linspace(0.3, 0.7, 10)
     lines: list[str] = []
-    out = polish.local_cmaes(
-        box, top, 300, 0.1, 32, log=lines.append, fitness=_bowl(top), patience=25, tol_fun=1e-3
-    )
+    out = polish.local_cmaes(box, top, 300, 0.1, 32, log=lines.append, fitness=_bowl(top), patience=25)
     assert out["generations_run"] == 25 and out["stopped"] == "no gain above 0.001 in 25 generations"
     assert np.array_equal(out["x"], top) and not out["improved"]
     assert (
@@ -171,8 +159,8 @@ def test_a_polish_started_at_the_top_stops_after_its_patience_and_keeps_the_star
     )
 
 
-def test_without_a_tolerance_the_polish_spends_its_budget():
-    """tol_fun None (the experiments' records before the rule): no test is read, the budget runs."""
+def test_without_its_tests_the_polish_spends_its_budget():
+    """polish_tests false and no patience (validate.toml): no test is read, the budget runs."""
     box = SimpleNamespace(lo=np.zeros(10), hi=np.ones(10))
     top = np.linspace(0.3, 0.7, 10)
     out = polish.local_cmaes(box, top, 40, 0.1, 32, log=lambda s: None, fitness=_bowl(top))

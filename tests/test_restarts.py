@@ -265,3 +265,40 @@ def test_no_gain_restarts_a_search_whose_best_has_settled_to_the_runs_resolution
             counts.append(int(st.restarts[restarts.RESTART_TESTS.index("NoGain")]))
         assert counts[-2] == 0 and counts[-1] == want, (patience, counts[-3:])
         assert int(np.sum(st.restarts)) == want  # no Hansen test fired first
+
+
+def test_the_stop_rule_study_replays_stood_as_the_search_counts_it():
+    """experiments/2026-12-25_stop_rule/replay.py reads a traced run (best, each group's best and
+    age, a line a generation) and says where `stood m` would have stopped it: the generation where
+    the search's own test holds, for every m, on the two-peak problem."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).parents[1] / "experiments/2026-12-25_stop_rule/replay.py"
+    spec = importlib.util.spec_from_file_location("replay", path)
+    replay = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(replay)
+    p = restarts.params(jnp.full(2, -5.0), jnp.full(2, 5.0), 0.3, 32, 4, 0, 0.02, 1e-9, 1e-6, stood=10**6)
+    key = jax.random.PRNGKey(2)
+    st = restarts.init(key, p, 32)
+    st = restarts.tell(st, st.pop, _two_peaks(st.pop), p)
+    step = jax.jit(lambda k, st: restarts.tell(st, x := restarts.ask(k, st, p), _two_peaks(x), p))
+
+    def line(st):
+        return {
+            "gen": int(st.gen) - 1,
+            "t": 0.0,
+            "best_f": float(st.best_f),
+            "search_best_f": np.asarray(st.search_best_f).tolist(),
+            "age": np.asarray(st.age).tolist(),
+            "finals": [float(v) for v in np.asarray(st.finals) if np.isfinite(v)],
+        }
+
+    trace, counts = [line(st)], [int(st.stood)]
+    for g in range(1, 400):
+        st = step(jax.random.fold_in(key, g), st)
+        trace.append(line(st))
+        counts.append(int(st.stood))
+    assert max(counts) >= 6
+    for m in range(1, 7):
+        assert replay.stood_stop(trace, m) == next(g for g, c in enumerate(counts) if c >= m), m

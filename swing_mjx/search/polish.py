@@ -3,8 +3,10 @@
 - `cmaes` (the default): a local CMA-ES centred on the best member, its step a fraction of each
   gene's range (`polish_sigma`), `polish_members` a generation for `polish_steps` generations, on
   MuJoCo's C engine (at a few dozen members a generation the C engine is the faster one: at
-  P = 64 in docs/performance.md). It stops where it can gain no more: on Hansen's tests or after
-  `polish_patience` generations without a gain above `cma_tol_fun`.
+  P = 64 in docs/performance.md). It stops where it can gain no more, on Hansen's tests
+  (`polish_tests`). A stall is no such sign: from the 18/24 basin's end it gains nothing for 90
+  generations, then 0.09 m/s (experiments/2026-12-25_stop_rule), so `polish_patience` (stop after
+  that many generations without a gain above `cma_tol_fun`) is off by default.
   The search's end is often not a local optimum: from `make run`'s GA ends (seeds 0-2, 38.9-39.3 m/s)
   200 generations of 32 reached 42.03-42.07, for 13 % of the GA's evaluations (docs/strategies.md).
 - `adam`: MJX is differentiable, so the fitness of one swing can be climbed with optax's Adam
@@ -56,15 +58,16 @@ def local_cmaes(
     seed: int = 0,
     log: Callable[[str], None] = print,
     fitness: Callable[[np.ndarray], np.ndarray] | None = None,
+    tests: bool = False,
     patience: int = 0,
-    tol_fun: float | None = None,
+    tol_fun: float = 1e-3,
     tol_x: float = 1e-5,
 ) -> dict:
     """A CMA-ES of `members` a generation centred on `x0` at step `sigma` (a fraction of each
     gene's range), for at most `generations` generations: it stops earlier where it can gain no
-    more, once Hansen's stopping tests hold for it (cmaes.stops, at `tol_fun` and `tol_x`, as the
-    search's own CMA-ES; None: not read), once the best seen has risen by no more than `tol_fun`
-    (0 where None) over the last `patience` generations (0: off), or once its step has collapsed (a generation that is no
+    more: with `tests`, once Hansen's stopping tests hold for it (cmaes.stops at `tol_fun` and
+    `tol_x`, as for the search's own CMA-ES); once the best seen has risen by no more than
+    `tol_fun` over the last `patience` generations (0: off); or once its step has collapsed (a generation that is no
     longer finite, which a long polish of a sharp optimum reaches in float32). Returns the best
     member seen (`x0` where none is better), its fitness, the fitness of `x0`, each generation's
     best so far, and what stopped it (`stopped`: None at the budget). `fitness` maps a population
@@ -74,11 +77,11 @@ def local_cmaes(
         def fitness(x):
             return native_search.evaluate(prob, x)[0]
 
-    p = cmaes.params(prob.lo, prob.hi, sigma, members, tol_x, 0.0 if tol_fun is None else tol_fun)
+    p = cmaes.params(prob.lo, prob.hi, sigma, members, tol_x, tol_fun)
     st = cmaes.init(jax.random.PRNGKey(seed), p, members)
     # centred on x0 and past the first generation, which would only re-centre the mean
     st = dataclasses.replace(st, mean=cmaes.to_box(jnp.asarray(x0), p), age=st.age + 1)
-    ask, tell, tests = jax.jit(cmaes.ask), jax.jit(cmaes.tell), jax.jit(cmaes.stops)
+    ask, tell, held = jax.jit(cmaes.ask), jax.jit(cmaes.tell), jax.jit(cmaes.stops)
     key = jax.random.fold_in(jax.random.PRNGKey(seed), 1)
     start_f = float(np.asarray(fitness(np.asarray(x0, float)[None]), float)[0])
     best_x, best_f, history = np.asarray(x0, float), start_f, [start_f]
@@ -96,11 +99,11 @@ def local_cmaes(
         history.append(best_f)
         if (g + 1) % 10 == 0 or g + 1 == generations:
             log(f"polish generation {g + 1}/{generations}: best {best_f:.3f} (the search's {start_f:.3f})")
-        fired = np.asarray(tests(st, p)) if tol_fun is not None else np.zeros(1, bool)
+        fired = np.asarray(held(st, p)) if tests else np.zeros(1, bool)
         if fired.any():
             stopped = cmaes.STOP_TESTS[int(np.argmax(fired))]
-        elif no_gain(history, patience, float(p.tol_fun)):
-            stopped = f"no gain above {float(p.tol_fun):g} in {patience} generations"
+        elif no_gain(history, patience, tol_fun):
+            stopped = f"no gain above {tol_fun:g} in {patience} generations"
         if stopped:
             break
     if stopped:

@@ -1,0 +1,83 @@
+"""What the polish gains from each traced search's end (trace.py), with and without its stopping
+rule: `polish.local_cmaes` at the config's settings from the trace's last best, once for the whole
+budget with no test read, once with the config's stopping (Hansen's tests at `cma_tol_fun`,
+`polish_patience`). Both use the run's seed, so the stopped polish is a prefix of the whole one.
+
+    python experiments/2026-12-25_stop_rule/polish_trace.py runs/stop_trace --seeds 0-9 \\
+        [--set optimiser.polish_patience=25] >> polish.jsonl
+
+One JSON line a seed: the start, the whole polish's best and the stopped one's, with its
+generations and what stopped it, and the seconds of each.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gzip
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from swing_mjx import config
+from swing_mjx.search import polish, problem
+
+
+def seeds(text: str) -> list[int]:
+    a, _, b = text.partition("-")
+    return list(range(int(a), int(b or a) + 1))
+
+
+def last_best(folder: Path, seed: int) -> np.ndarray | None:
+    """The last best member of seed `seed`'s trace in `folder` (either form), or None."""
+    for path in (folder / f"seed_{seed}.jsonl", folder / f"seed_{seed}.jsonl.gz"):
+        if path.is_file():
+            with gzip.open(path, "rt") if path.suffix == ".gz" else path.open() as fh:
+                *_, last = fh
+            return np.asarray(json.loads(last)["best_x"], float)
+    return None
+
+
+def one(cfg: config.Config, prob: problem.Problem, seed: int, x0: np.ndarray) -> dict:
+    opt = cfg.optimiser
+    args = (prob, x0, int(opt.polish_steps), opt.polish_sigma, opt.polish_members, seed)
+    quiet = dict(log=lambda s: None)
+    t0 = time.time()
+    whole = polish.local_cmaes(*args, **quiet)
+    t1 = time.time()
+    stopped = polish.local_cmaes(
+        *args, **quiet, patience=int(opt.polish_patience), tol_fun=opt.cma_tol_fun, tol_x=opt.cma_tol_x
+    )
+    t2 = time.time()
+    return {
+        "seed": seed,
+        "start": whole["ga_fitness"],
+        "whole_best": whole["fitness"],
+        "whole_generations": whole["generations_run"],
+        "whole_s": round(t1 - t0, 1),
+        "stopped_best": stopped["fitness"],
+        "stopped_generations": stopped["generations_run"],
+        "stopped_by": stopped["stopped"],
+        "stopped_s": round(t2 - t1, 1),
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("traces", type=Path, help="trace.py's --out folder")
+    ap.add_argument("--config", default="configs/paper.toml")
+    ap.add_argument("--seeds", default="0-9", help="a seed or a range A-B")
+    ap.add_argument("--set", action="append", default=[], help="a config override, KEY=VALUE (TOML)")
+    a = ap.parse_args(argv)
+    cfg = config.load(a.config, a.set)
+    prob = problem.make_problem(cfg)
+    for s in seeds(a.seeds):
+        x0 = last_best(a.traces, s)
+        if x0 is not None:
+            print(json.dumps(one(cfg, prob, s, x0)), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
