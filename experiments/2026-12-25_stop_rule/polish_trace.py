@@ -1,7 +1,7 @@
 """What the polish gains from each traced search's end (trace.py), with and without its stopping
 rule: `polish.local_cmaes` at the config's settings from the trace's last best, once for the whole
-budget with no test read, once with the config's stopping (Hansen's tests at `cma_tol_fun`,
-`polish_patience`). Both use the run's seed, so the stopped polish is a prefix of the whole one.
+budget with no test read, once with the config's stopping (`polish_tests`: Hansen's tests at
+`cma_tol_fun`; `polish_patience`). Both use the run's seed, so the stopped polish is a prefix of the whole one.
 
     python experiments/2026-12-25_stop_rule/polish_trace.py runs/stop_trace --seeds 0-9 \\
         [--set optimiser.polish_patience=25] >> polish.jsonl
@@ -47,7 +47,12 @@ def one(cfg: config.Config, prob: problem.Problem, seed: int, x0: np.ndarray) ->
     whole = polish.local_cmaes(*args, **quiet)
     t1 = time.time()
     stopped = polish.local_cmaes(
-        *args, **quiet, patience=int(opt.polish_patience), tol_fun=opt.cma_tol_fun, tol_x=opt.cma_tol_x
+        *args,
+        **quiet,
+        tests=bool(opt.polish_tests),
+        patience=int(opt.polish_patience),
+        tol_fun=opt.cma_tol_fun,
+        tol_x=opt.cma_tol_x,
     )
     t2 = time.time()
     return {
@@ -55,6 +60,7 @@ def one(cfg: config.Config, prob: problem.Problem, seed: int, x0: np.ndarray) ->
         "start": whole["ga_fitness"],
         "whole_best": whole["fitness"],
         "whole_generations": whole["generations_run"],
+        "whole_history": [round(v, 4) for v in whole["history"]],
         "whole_s": round(t1 - t0, 1),
         "stopped_best": stopped["fitness"],
         "stopped_generations": stopped["generations_run"],
