@@ -4,9 +4,10 @@
   gene's range (`polish_sigma`), `polish_members` a generation for `polish_steps` generations, on
   MuJoCo's C engine (at a few dozen members a generation the C engine is the faster one: at
   P = 64 in docs/performance.md). It stops where it can gain no more, on Hansen's tests
-  (`polish_tests`). A stall is no such sign: from the 18/24 basin's end it gains nothing for 90
-  generations, then 0.09 m/s (experiments/2026-12-25_stop_rule), so `polish_patience` (stop after
-  that many generations without a gain above `cma_tol_fun`) is off by default.
+  (`polish_tests`). A stall is no such sign: from one search end in the 18/24 basin it gains
+  nothing for 90 generations, then 0.09 m/s (experiments/2026-12-25_stop_rule), so
+  `polish_patience` (stop after that many generations without a gain above `cma_tol_fun`) is off
+  by default.
   The search's end is often not a local optimum: from `make run`'s GA ends (seeds 0-2, 38.9-39.3 m/s)
   200 generations of 32 reached 42.03-42.07, for 13 % of the GA's evaluations (docs/strategies.md).
 - `adam`: MJX is differentiable, so the fitness of one swing can be climbed with optax's Adam
