@@ -115,7 +115,7 @@ def _bench_flags(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--seeds",
-        type=_seed_list,
+        type=seed_list,
         metavar="S",
         help="with --solve: both pipelines from each seed, e.g. 0-4 or 0,2,5: seeds answered and the ratio of medians",
     )
@@ -305,7 +305,8 @@ def _int_list(text: str, like: str, least: int, ranges: bool = False) -> list[in
     return values
 
 
-def _seed_list(text: str) -> list[int]:
+def seed_list(text: str) -> list[int]:
+    """Seeds as `0-4` or `0,2,5` (an argparse type: a bad list is one clear line)."""
     return _int_list(text, "seeds like 0-4 or 0,2,5", 0, ranges=True)
 
 

@@ -63,19 +63,7 @@ def _polish(prob: problem.Problem, best: np.ndarray) -> dict | None:
             f"polishing the search's best: a local CMA-ES, {opt.polish_members} members x {steps} generations"
             f" at {opt.polish_sigma:g} of each range, on MuJoCo's C engine ..."
         )
-        out = polish.local_cmaes(
-            prob,
-            best,
-            steps,
-            opt.polish_sigma,
-            opt.polish_members,
-            int(opt.seed),
-            log=_log,
-            tests=bool(opt.polish_tests),
-            patience=int(opt.polish_patience),
-            tol_fun=opt.cma_tol_fun,
-            tol_x=opt.cma_tol_x,
-        )
+        out = polish.local_cmaes(prob, best, log=_log, **polish.config_args(opt))
     return {"method": opt.polish_method, **out}
 
 

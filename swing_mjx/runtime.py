@@ -1,8 +1,9 @@
 """The process a command runs in: one XLA host device per core, XLA's compilation cache between
 commands, the memory a population needs against what the machine has, and SIGTERM/SIGINT caught
 so that a run stops between generations (or at once while it writes its results) with its
-checkpoint written, and a line every few seconds while a long compile would print nothing. Light to import: JAX loads inside the functions that need it, so the command
-line can call it before the input is known to be good."""
+checkpoint written, and a line every few seconds while a long compile would print nothing. Light
+to import: JAX loads inside the functions that need it, so the command line can call it before the
+input is known to be good."""
 
 from __future__ import annotations
 
@@ -129,9 +130,13 @@ class Signals:
 
 
 @contextmanager
-def heartbeat(log: Callable[[str], None], what: str, every: float = 10.0) -> Iterator[None]:
+def heartbeat(log: Callable[[str], None], what: str, every: float = 10.0, on: bool = True) -> Iterator[None]:
     """While the block runs, a line to `log` every `every` seconds: `what` and the seconds so far,
-    so a compile that takes minutes is never a silence longer than `every`. None after the block."""
+    so a compile that takes minutes is never a silence longer than `every`. None after the block,
+    and none at all where `on` is false (a block that compiles only the first time round)."""
+    if not on:
+        yield
+        return
     done = threading.Event()
     t0 = time.monotonic()
 

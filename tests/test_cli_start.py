@@ -98,10 +98,10 @@ def test_seed_and_population_lists_are_read_or_refused():
 
     from swing_mjx import cli
 
-    assert cli._seed_list("0-4") == [0, 1, 2, 3, 4] and cli._seed_list("0,2,5") == [0, 2, 5]
+    assert cli.seed_list("0-4") == [0, 1, 2, 3, 4] and cli.seed_list("0,2,5") == [0, 2, 5]
     assert cli._pop_list("64,1024") == [64, 1024]
     for text, says in (("3-1", "seeds like 0-4"), ("a", "seeds like 0-4"), ("-1", "each at least 0")):
         with pytest.raises(argparse.ArgumentTypeError, match=says):
-            cli._seed_list(text)
+            cli.seed_list(text)
     with pytest.raises(argparse.ArgumentTypeError, match="each at least 4"):
         cli._pop_list("2")

@@ -13,47 +13,29 @@ generations and what stopped it, and the seconds of each.
 from __future__ import annotations
 
 import argparse
-import gzip
 import json
 import time
 from pathlib import Path
 
 import numpy as np
+import replay  # beside this file
 
-from swing_mjx import config
+from swing_mjx import cli, config
 from swing_mjx.search import polish, problem
-
-
-def seeds(text: str) -> list[int]:
-    a, _, b = text.partition("-")
-    return list(range(int(a), int(b or a) + 1))
 
 
 def last_best(folder: Path, seed: int) -> np.ndarray | None:
     """The last best member of seed `seed`'s trace in `folder` (either form), or None."""
-    for path in (folder / f"seed_{seed}.jsonl", folder / f"seed_{seed}.jsonl.gz"):
-        if path.is_file():
-            with gzip.open(path, "rt") if path.suffix == ".gz" else path.open() as fh:
-                *_, last = fh
-            return np.asarray(json.loads(last)["best_x"], float)
-    return None
+    path = next(iter(sorted(folder.glob(f"seed_{seed}.jsonl*"))), None)
+    return None if path is None else np.asarray(replay.load(path)[-1]["best_x"], float)
 
 
 def one(cfg: config.Config, prob: problem.Problem, seed: int, x0: np.ndarray) -> dict:
-    opt = cfg.optimiser
-    args = (prob, x0, int(opt.polish_steps), opt.polish_sigma, opt.polish_members, seed)
-    quiet = dict(log=lambda s: None)
+    settings = {**polish.config_args(cfg.optimiser), "seed": seed, "log": lambda s: None}
     t0 = time.time()
-    whole = polish.local_cmaes(*args, **quiet)
+    whole = polish.local_cmaes(prob, x0, **{**settings, "tests": False, "patience": 0})
     t1 = time.time()
-    stopped = polish.local_cmaes(
-        *args,
-        **quiet,
-        tests=bool(opt.polish_tests),
-        patience=int(opt.polish_patience),
-        tol_fun=opt.cma_tol_fun,
-        tol_x=opt.cma_tol_x,
-    )
+    stopped = polish.local_cmaes(prob, x0, **settings)
     t2 = time.time()
     return {
         "seed": seed,
@@ -73,12 +55,12 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("traces", type=Path, help="trace.py's --out folder")
     ap.add_argument("--config", default="configs/paper.toml")
-    ap.add_argument("--seeds", default="0-9", help="a seed or a range A-B")
+    ap.add_argument("--seeds", type=cli.seed_list, default="0-9", help="seeds like 0-9 or 0,2,5")
     ap.add_argument("--set", action="append", default=[], help="a config override, KEY=VALUE (TOML)")
     a = ap.parse_args(argv)
     cfg = config.load(a.config, a.set)
     prob = problem.make_problem(cfg)
-    for s in seeds(a.seeds):
+    for s in a.seeds:
         x0 = last_best(a.traces, s)
         if x0 is not None:
             print(json.dumps(one(cfg, prob, s, x0)), flush=True)

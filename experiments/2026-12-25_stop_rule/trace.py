@@ -21,13 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from swing_mjx import config
+from swing_mjx import cli, config
 from swing_mjx.search import engines, problem, run
-
-
-def seeds(text: str) -> list[int]:
-    a, _, b = text.partition("-")
-    return list(range(int(a), int(b or a) + 1))
 
 
 def trace(cfg_path: str, seed: int, out: Path, sets: list[str]) -> None:
@@ -95,7 +90,7 @@ def compact(src: Path, dst: Path) -> None:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--config", default="configs/paper.toml")
-    ap.add_argument("--seeds", default="0-9", help="a seed or a range A-B")
+    ap.add_argument("--seeds", type=cli.seed_list, default="0-9", help="seeds like 0-9 or 0,2,5")
     ap.add_argument("--out", type=Path, required=True)
     ap.add_argument("--set", action="append", default=[], help="a config override, KEY=VALUE (TOML)")
     ap.add_argument("--compact", type=Path, help="write --out's traces here, compacted, and run nothing")
@@ -104,7 +99,7 @@ def main(argv: list[str] | None = None) -> int:
         compact(a.out, a.compact)
         return 0
     a.out.mkdir(parents=True, exist_ok=True)
-    for s in seeds(a.seeds):
+    for s in a.seeds:
         trace(a.config, s, a.out, a.set)
     return 0
 

@@ -28,7 +28,8 @@ import jax.numpy as jnp
 import numpy as np
 import optax
 
-from . import cmaes, native_search, problem
+from .. import config
+from . import cmaes, native_search, problem, stopping
 from .problem import Problem
 
 
@@ -44,10 +45,29 @@ def _outcome(best_x, best_f: float, start_f: float, history: list[float], **more
     }
 
 
-def no_gain(history: list[float], patience: int, tol: float) -> bool:
-    """The best seen (`history`, one entry a generation, the start first) rose by no more than `tol`
-    over the last `patience` generations (never where `patience` is 0)."""
-    return 0 < patience < len(history) and history[-1] - history[-1 - patience] <= tol
+def config_args(opt: config.Optimiser) -> dict:
+    """`local_cmaes`'s settings from the config (`optimiser.polish_*`, the seed, and the stopping
+    tests at `cma_tol_fun` and `cma_tol_x`), so every caller polishes as `optimise` does."""
+    return dict(
+        generations=int(opt.polish_steps),
+        sigma=opt.polish_sigma,
+        members=int(opt.polish_members),
+        seed=int(opt.seed),
+        tests=bool(opt.polish_tests),
+        patience=int(opt.polish_patience),
+        tol_fun=opt.cma_tol_fun,
+        tol_x=opt.cma_tol_x,
+    )
+
+
+def _stopped_by(fired: np.ndarray | None, history: list[float], patience: int, tol: float) -> str | None:
+    """What ends the polish after this generation: the first of Hansen's tests that holds (`fired`,
+    None where they are not read), else a stall of `patience` generations (stopping.stalled)."""
+    if fired is not None and fired.any():
+        return cmaes.STOP_TESTS[int(np.argmax(fired))]
+    if stopping.stalled(history, patience, tol) is not None:
+        return f"no gain above {tol:g} in {patience} generations"
+    return None
 
 
 def local_cmaes(
@@ -68,8 +88,9 @@ def local_cmaes(
     gene's range), for at most `generations` generations: it stops earlier where it can gain no
     more: with `tests`, once Hansen's stopping tests hold for it (cmaes.stops at `tol_fun` and
     `tol_x`, as for the search's own CMA-ES); once the best seen has risen by no more than
-    `tol_fun` over the last `patience` generations (0: off); or once its step has collapsed (a generation that is no
-    longer finite, which a long polish of a sharp optimum reaches in float32). Returns the best
+    `tol_fun` over the last `patience` generations (0: off; stopping.stalled, the run's plateau
+    rule); or once its step has collapsed (a generation that is no longer finite, which a long
+    polish of a sharp optimum reaches in float32). Returns the best
     member seen (`x0` where none is better), its fitness, the fitness of `x0`, each generation's
     best so far, and what stopped it (`stopped`: None at the budget). `fitness` maps a population
     (P, n) to its fitness (P,); by default the problem's on the C engine."""
@@ -100,11 +121,7 @@ def local_cmaes(
         history.append(best_f)
         if (g + 1) % 10 == 0 or g + 1 == generations:
             log(f"polish generation {g + 1}/{generations}: best {best_f:.3f} (the search's {start_f:.3f})")
-        fired = np.asarray(held(st, p)) if tests else np.zeros(1, bool)
-        if fired.any():
-            stopped = cmaes.STOP_TESTS[int(np.argmax(fired))]
-        elif no_gain(history, patience, tol_fun):
-            stopped = f"no gain above {tol_fun:g} in {patience} generations"
+        stopped = _stopped_by(np.asarray(held(st, p)) if tests else None, history, patience, tol_fun)
         if stopped:
             break
     if stopped:

@@ -194,6 +194,33 @@ def _fresh_groups(told: cmaes.CMAState, keys: jax.Array, best_x: jax.Array, para
     return _where_groups(odd, near, uniform)
 
 
+def _rise(best: jax.Array, rise_f: jax.Array, rise_at: jax.Array, now: jax.Array, tol: jax.Array):
+    """Where `best` has risen by more than `tol` above `rise_f` (the best at its last rise): that
+    mask, and the rise's best and time (`now`) kept where it has, the old ones elsewhere."""
+    rose = best > rise_f + tol
+    return rose, jnp.where(rose, best, rise_f), jnp.where(rose, now, rise_at)
+
+
+def _no_gain(state: RestartState, told: cmaes.CMAState, params: RestartParams):
+    """`NoGain` for every group (K,), and each group's best and age at its last rise."""
+    _, rise_f, rise_age = _rise(
+        told.best_f, state.search_rise_f, state.search_rise_age, told.age, params.agree_tol
+    )
+    settled = (params.patience > 0) & (told.age - rise_age >= params.patience) & (told.age >= params.cma.flat)
+    return settled, rise_f, rise_age
+
+
+def _stood(
+    state: RestartState, best_f: jax.Array, gen: jax.Array, done: jax.Array, age: jax.Array, tol
+) -> dict:
+    """`Stood`'s fields after a generation: the best's last rise, and the searches ended since that
+    began after it (`age` generations before `gen`, their last)."""
+    rose, rise_f, rise_gen = _rise(best_f, state.rise_f, state.rise_gen, gen, tol)
+    fresh_ended = done & (gen - age + 1 > rise_gen)
+    stood = jnp.where(rose, 0, state.stood) + jnp.sum(fresh_ended)
+    return {"rise_f": rise_f, "rise_gen": rise_gen, "stood": stood.astype(state.stood.dtype)}
+
+
 def tell(state: RestartState, x: jax.Array, f: jax.Array, params: RestartParams) -> RestartState:
     """Every group's CMA-ES told its share of `x`, `f`; groups whose stopping tests hold restart."""
     f = jnp.where(jnp.isfinite(f), f, -jnp.inf)
@@ -203,12 +230,7 @@ def tell(state: RestartState, x: jax.Array, f: jax.Array, params: RestartParams)
         g, x.reshape(params.instances, -1, n), f.reshape(params.instances, -1), params.cma
     )
     hansen = jax.vmap(cmaes.stops, in_axes=(0, None))(told, params.cma)  # (K, tests)
-    s_rose = told.best_f > state.search_rise_f + params.agree_tol
-    s_rise_f = jnp.where(s_rose, told.best_f, state.search_rise_f)
-    s_rise_age = jnp.where(s_rose, told.age, state.search_rise_age)
-    no_gain = (
-        (params.patience > 0) & (told.age - s_rise_age >= params.patience) & (told.age >= params.cma.flat)
-    )
+    no_gain, s_rise_f, s_rise_age = _no_gain(state, told, params)
     fired = jnp.concatenate([hansen, no_gain[:, None]], axis=1)  # RESTART_TESTS
     done = jnp.any(fired, axis=1)
     first = jax.nn.one_hot(jnp.argmax(fired, axis=1), fired.shape[1], dtype=jnp.int32)
@@ -221,10 +243,6 @@ def tell(state: RestartState, x: jax.Array, f: jax.Array, params: RestartParams)
     better = f[i] > state.best_f
     best_f = jnp.where(better, f[i], state.best_f)
     gen = state.gen + 1
-    rose = best_f > state.rise_f + params.agree_tol
-    rise_gen = jnp.where(rose, gen, state.rise_gen)
-    fresh_ended = done & (gen - told.age + 1 > rise_gen)  # began after the rise: told.age generations ago
-    stood = jnp.where(rose, 0, state.stood) + jnp.sum(fresh_ended)
     return _with_groups(
         state,
         _where_groups(done, fresh, told),
@@ -236,9 +254,7 @@ def tell(state: RestartState, x: jax.Array, f: jax.Array, params: RestartParams)
         key=key,
         restarts=restarts,
         finals=finals,
-        rise_f=jnp.where(rose, best_f, state.rise_f),
-        rise_gen=rise_gen,
-        stood=stood.astype(state.stood.dtype),
+        **_stood(state, best_f, gen, done, told.age, params.agree_tol),
         search_rise_f=jnp.where(done, -jnp.inf, s_rise_f),
         search_rise_age=jnp.where(done, 0, s_rise_age),
     )

@@ -9,7 +9,6 @@ generation's key is `fold_in(seed, generation)`).
 
 from __future__ import annotations
 
-import contextlib
 import functools
 import sys
 import time
@@ -135,7 +134,7 @@ def _generation(lp: _Loop, g: int, state):
     if g == lp.g0 and lp.cold:
         lp.log(f"gen {g:4d}/{lp.gens}  compiling the evaluation (once a run) ...")
     t_gen = time.time()
-    with runtime.heartbeat(lp.log, "compiling") if g == lp.g0 and lp.cold else contextlib.nullcontext():
+    with runtime.heartbeat(lp.log, "compiling", on=g == lp.g0 and lp.cold):
         state, f, pen, gx = lp.first(key, lp.base) if g == 0 else lp.step(key, state, lp.base)
     row = _history_row(g, state, f, pen, gx, time.time() - lp.t0)
     # the first generation of a (re)start compiles the evaluation, the second the GA's small steps

@@ -40,14 +40,21 @@ def stop_line(name: str, generation: int, gens: int, hist: list, opt: config.Opt
     return f"converged: the strategy's test {name} holds (strategies.py): stopping after generation {generation} of {gens}"
 
 
+def stalled(best: list[float], n: int, tol: float) -> float | None:
+    """The plateau rule on a best-so-far series (one entry a generation): its gain over the last `n`
+    generations where that is no more than `tol`, else None (`n` 0: off; fewer than n + 1 entries:
+    not yet met). The run's plateau and the polish's patience both read it."""
+    if n <= 0 or len(best) <= n:
+        return None
+    gain = best[-1] - best[-1 - n]
+    return gain if gain <= tol else None
+
+
 def plateau(hist: list[list[float]], opt: config.Optimiser) -> float | None:
     """The best's gain over the last `plateau_generations` generations where that is no more than
     `plateau_tolerance` (the search has converged), else None (the rule is off or not yet met)."""
     n = int(opt.plateau_generations)
-    if n <= 0 or len(hist) <= n:
-        return None
-    gain = hist[-1][1] - hist[-1 - n][1]
-    return gain if gain <= opt.plateau_tolerance else None
+    return stalled([row[1] for row in hist[-1 - n :]], n, opt.plateau_tolerance)
 
 
 def plateau_line(generation: int, gens: int, gain: float, opt: config.Optimiser) -> str:

@@ -19,7 +19,6 @@ after the generation in hand, checkpointed (`runtime.Interrupted`), as for `opti
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import functools
 import time
@@ -130,12 +129,8 @@ def optimise_group(
                 break
             k = jax.random.fold_in(key, g)
             st0 = init(k) if g == 0 else st
-            beat = (
-                runtime.heartbeat(log, "compiling the group's evaluation")
-                if g == g0
-                else contextlib.nullcontext()
-            )
-            with beat:  # the first generation of a call compiles (or reads the cache)
+            # the first generation of a call compiles (or reads the cache)
+            with runtime.heartbeat(log, "compiling the group's evaluation", on=g == g0):
                 st, _, _, _ = evaluate_tell(st0, st0.pop if g == 0 else ask(k, st), bases)
             best = np.asarray(st.best_f)
             hist = np.vstack([hist, best[None]])
