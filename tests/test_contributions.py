@@ -73,3 +73,33 @@ def test_report_without_impact_has_no_split(built, cfg):
     r = contributions.report(built, rows, qpos, qvel, None)
     assert r["velocity_contribution_mps"] is None
     assert set(r["generator_work_j"]) == set(r["peak_torque_joint_speed_radps"]) == set(JOINTS)
+
+
+def test_kick_is_the_lead_deflections_rate_at_impact():
+    """On rows whose lead deflection is known by hand, a quadratic in time, the kick is its slope at
+    impact, between the stored steps too; a constant deflection has none."""
+    from swing_mjx.physics.simulate import NS
+
+    t = np.arange(0.0, 0.3, 0.0005)
+    rows = np.zeros((len(t), NS))
+    rows[:, COL["t"]] = t
+    rows[:, COL["lead"]] = 0.5 * 40.0 * t**2 - 0.2 * t  # d/dt = 40 t - 0.2 m/s
+    for t_imp in (0.2, 0.25025, 0.12345):
+        assert contributions.kick(rows, t_imp) == pytest.approx(40.0 * t_imp - 0.2, abs=1e-9)
+    rows[:, COL["lead"]] = 0.04
+    assert contributions.kick(rows, 0.2) == 0.0
+
+
+def test_the_report_carries_the_kick_and_a_rigid_club_has_none(built, cfg):
+    rows, qpos, qvel = _swing(built, cfg)
+    t_imp = float(rows[1200, COL["t"]])
+    rep = contributions.report(built, rows, qpos, qvel, t_imp)
+    lead = rows[:, COL["lead"]]
+    by_hand = (lead[1201] - lead[1199]) / (rows[1201, COL["t"]] - rows[1199, COL["t"]])
+    assert rep["kick_mps"] == pytest.approx(by_hand, rel=1e-9)
+    assert abs(rep["kick_mps"]) > 0.01
+    c = config.merge(cfg, {"shaft": {"flex": "rigid"}})
+    b = model.build(c)
+    rows, qpos, qvel = _swing(b, c, 600)
+    assert contributions.report(b, rows, qpos, qvel, float(rows[500, COL["t"]]))["kick_mps"] == pytest.approx(0.0, abs=1e-9)
+    assert contributions.report(b, rows, qpos, qvel, None)["kick_mps"] is None

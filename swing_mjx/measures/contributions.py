@@ -4,7 +4,9 @@ The clubhead point's velocity is linear in the joint speeds, `v = J(q) qdot`, so
 exactly into one term per degree of freedom: each column of the point Jacobian times that joint's
 speed. Grouped as the paper's joints (torso, shoulder, arm, wrist) plus the shaft's six bending
 joints together ("shaft": the recoil of the flexible club), the five vectors sum to the clubhead
-velocity. Beside it, the work each muscle torque generator did up to impact,
+velocity. Beside it the shaft's "kick" as MacKenzie's thesis measures it: the rate at which the
+lead/lag deflection (figure 5's, lead positive) changes at impact, in m/s (his fast golfer's
+regular shaft: 10.51 m/s). And the work each muscle torque generator did up to impact,
 `W_i = sum_k tau_i(t_k) qdot_i(t_k) dt`, which says which generator put the energy in (MacKenzie
 & Sprigings 2009 discuss the proximal-to-distal sequencing this quantifies).
 
@@ -68,6 +70,18 @@ def velocity_split(
     return a + alpha * (b - a)
 
 
+def kick(rows: np.ndarray, t_impact: float) -> float:
+    """The lead/lag deflection's time derivative at impact (m/s, toward lead positive): central
+    differences over the stored steps, interpolated between the two that bracket impact. Zero for
+    a rigid club."""
+    t = rows[:, COL["t"]]
+    use = np.isfinite(t) & (t >= 0)
+    t, lead = t[use], rows[use, COL["lead"]]
+    rate = np.gradient(lead, t)
+    k, alpha = bracket(t, t_impact)
+    return float(rate[k - 1] + alpha * (rate[k] - rate[k - 1]))
+
+
 def generator_work(rows: np.ndarray, t_impact: float | None, dt: float) -> np.ndarray:
     """(4,) work (J) of each muscle torque generator from the top to impact (or the horizon)."""
     t = rows[:, COL["t"]]
@@ -93,8 +107,8 @@ def generator_peaks(rows: np.ndarray, t_impact: float | None) -> tuple[np.ndarra
 def report(
     built: model.Built, rows: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, t_impact: float | None
 ) -> dict:
-    """`velocity_contribution_mps` (per source `[x, y, z]`, null without impact),
-    `generator_work_j` and the time and joint speed of each generator's peak (per generator), and
+    """`velocity_contribution_mps` (per source `[x, y, z]`, null without impact), `kick_mps` (the
+    lead/lag deflection's rate at impact, null without impact), `generator_work_j` and the time and joint speed of each generator's peak (per generator), and
     the `address` the geometry implies, for a swing report."""
     dt = float(built.mj.opt.timestep)
     work = generator_work(rows, t_impact, dt)
@@ -106,8 +120,9 @@ def report(
         "address": model.address_summary(built),
     }
     if t_impact is None:
-        out["velocity_contribution_mps"] = None
+        out["velocity_contribution_mps"] = out["kick_mps"] = None
         return out
     split = velocity_split(built, qpos, qvel, rows[:, COL["t"]], t_impact)
     out["velocity_contribution_mps"] = {s: [float(x) for x in v] for s, v in zip(SOURCES, split)}
+    out["kick_mps"] = kick(rows, t_impact)
     return out

@@ -229,6 +229,11 @@ def format_report(rep: dict) -> str:
             + "  ".join(f"{k} ({v[0]:.1f}, {v[1]:.1f}, {v[2]:.1f})" for k, v in split.items())
             + " m/s"
         )
+    if rep.get("kick_mps") is not None:
+        lines.append(
+            f"kick               {rep['kick_mps']:+.2f} m/s: the lead/lag deflection's rate at impact "
+            "(MacKenzie's thesis, its fast golfer's regular shaft: 10.51)"
+        )
     if "peak_torque_joint_speed_radps" in rep:
         lines.append(
             "at the peaks       "
