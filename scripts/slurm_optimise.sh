@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# One GA population over every GPU (or CPU core) of several nodes, with jax.distributed.
+# One search population over several nodes, with jax.distributed, on the config's engine: the C
+# engine (the default) gives each node a block of the members; MJX (--set optimiser.engine="mjx",
+# for GPU nodes) shards the population over every device.
 #
 #   sbatch scripts/slurm_optimise.sh configs/paper.toml runs/paper_cluster
 #
@@ -22,4 +24,4 @@ cd "${SLURM_SUBMIT_DIR:-.}"
 # on CPU nodes: one XLA device per core of each task (the CLI sets this itself when it is unset)
 export XLA_FLAGS="--xla_force_host_platform_device_count=${SLURM_CPUS_PER_TASK:-1}"
 srun .venv/bin/swing-mjx optimise "$CONFIG" --out "$OUT" --continue --distributed \
-    --set 'optimiser.engine="mjx"' --set optimiser.population=2048
+    --set optimiser.population=2048

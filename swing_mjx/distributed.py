@@ -1,9 +1,11 @@
-"""One GA population across processes and hosts, with JAX's own multi-process runtime.
+"""One search population across processes and hosts, with JAX's own multi-process runtime.
 
-Every process runs the same program (JAX's multi-controller model): the population array is
-sharded over the devices of all processes, each process evaluates its shard, and the GA's
-selection, elitism and best-so-far are computed on the whole population, replicated back to every
-process, so every process holds the same GA state (run.make_steps). Only process 0 writes the run
+Every process runs the same program (JAX's multi-controller model) and holds the same strategy
+state. On MJX the population array is sharded over the devices of all processes and each process
+evaluates its shard; on the C engine every process draws the same population, steps its own block
+of members on its own cores and the fitnesses are gathered with JAX's collectives (`shared`).
+Either way the strategy's `tell` sees the whole population and its result is replicated back to
+every process (run.make_steps). Only process 0 writes the run
 directory, checkpoints and reports; a resumed run reads the checkpoint in every process, so the run
 directory must be on a file system every host sees (as on a cluster).
 
@@ -263,6 +265,30 @@ def initialize(cluster: Cluster, timeout_s: int = 300, log: Callable[[str], None
 def writer() -> bool:
     """Whether this process writes the run's files and prints its report (process 0)."""
     return jax.process_index() == 0
+
+
+def shared(evaluate: Callable) -> Callable:
+    """A host evaluation `evaluate(x) -> (arrays of len(x), ...)` spread over the run's processes:
+    each process evaluates its own block of the members of `x` (every process holds the same `x`,
+    drawn from the same strategy state), and the blocks are gathered so that every process returns
+    the whole population's results, in order. One process: `evaluate` itself."""
+    n = jax.process_count()
+    if n == 1:
+        return evaluate
+
+    from jax.experimental import multihost_utils
+
+    def spread(x: np.ndarray) -> tuple[np.ndarray, ...]:
+        per = -(-len(x) // n)  # every block padded to this, so the gathered arrays stack
+        lo = min(jax.process_index() * per, len(x))
+        block = x[lo : lo + per]
+        pad = per - len(block)
+        mine = evaluate(np.concatenate([block, x[: pad or 0]]) if pad else block)
+        gathered = multihost_utils.process_allgather(np.stack([np.asarray(a, float) for a in mine]))
+        whole = np.concatenate(list(gathered), axis=1)[:, : len(x)]  # (outputs, P)
+        return tuple(whole)
+
+    return spread
 
 
 def agree(ok: bool) -> bool:

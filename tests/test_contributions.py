@@ -101,5 +101,7 @@ def test_the_report_carries_the_kick_and_a_rigid_club_has_none(built, cfg):
     c = config.merge(cfg, {"shaft": {"flex": "rigid"}})
     b = model.build(c)
     rows, qpos, qvel = _swing(b, c, 600)
-    assert contributions.report(b, rows, qpos, qvel, float(rows[500, COL["t"]]))["kick_mps"] == pytest.approx(0.0, abs=1e-9)
+    assert contributions.report(b, rows, qpos, qvel, float(rows[500, COL["t"]]))["kick_mps"] == pytest.approx(
+        0.0, abs=1e-9
+    )
     assert contributions.report(b, rows, qpos, qvel, None)["kick_mps"] is None

@@ -1,5 +1,6 @@
-"""One GA population over two local processes (jax.distributed, gloo collectives on CPU): the same
-seed gives the same run as one process with the same number of devices, and only process 0 writes."""
+"""One search population over two local processes (jax.distributed, gloo collectives on CPU), on
+MJX and on the C engine: the same seed gives the same run as one process, and only process 0
+writes."""
 
 import json
 import os
@@ -57,6 +58,28 @@ def test_two_processes_give_the_one_process_result(tiny_cli_run, tmp_path):
     assert hist[0] == hist[1] and len(hist[0]) == 6  # header + generations 0..4, elapsed aside
     prov = json.loads((two / "provenance.json").read_text())["runs"]
     assert len(prov) == 1 and prov[0]["jax_devices"] == 2  # one record, by process 0, of 2 global devices
+
+
+def test_the_c_engine_over_two_processes_gives_the_one_process_result(tmp_path):
+    """The default engine over two local processes: each steps its block of the same population on
+    the C engine and the fitnesses are gathered, so the run is the one-process run, generation by
+    generation, and only process 0 writes."""
+    native = SETS + ["--set", 'optimiser.engine="native"']
+    base = [sys.executable, "-m", "swing_mjx", "optimise", "configs/quick.toml", "--out"]
+    one = subprocess.run(base + [str(tmp_path / "one")] + native, capture_output=True, text=True, timeout=900)
+    assert one.returncode == 0, one.stderr[-2000:]
+    procs = _two_processes(base + [str(tmp_path / "two")] + native, subprocess.PIPE)
+    outs = [p.communicate(timeout=900) for p in procs]
+    for p, (_, err) in zip(procs, outs):
+        assert p.returncode == 0, err[-2000:]
+    a, b = (json.loads((tmp_path / d / "best.json").read_text()) for d in ("one", "two"))
+    assert a["variables"] == b["variables"] and a["fitness"] == b["fitness"]
+    hist = [
+        [r.split(",")[:6] for r in (tmp_path / d / "history.csv").read_text().splitlines()]
+        for d in ("one", "two")
+    ]
+    assert hist[0] == hist[1] and len(hist[0]) == 6
+    assert outs[1][0] == "" and "gen " not in outs[1][1]  # process 1 is quiet
 
 
 @pytest.mark.parametrize(

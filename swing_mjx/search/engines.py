@@ -12,16 +12,15 @@ one of speed only. On this project's 2-core CPU (docs/performance.md) the C engi
 64 members 1.3-1.6x faster than MJX, and `make run`'s GA at 512 members 1.08x slower (MJX
 compiles once, then steps a generation faster); at the search's RK4 step MJX compiles for a minute or
 more (55 s for `make run`'s evaluation), where the C engine compiles nothing. On an accelerator MJX
-is the one that scales. The C engine runs in one process: a run over several processes
-(distributed.py) is MJX's.
+is the one that scales. Both run over several processes (distributed.py): MJX shards the
+population over every process's devices, the C engine gives each process a block of the members
+and gathers their fitness with JAX's collectives.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-
-import jax
 
 from .. import config
 from . import native_search, problem, run
@@ -34,7 +33,6 @@ class Engine:
     make_steps: Callable[
         [problem.Problem], tuple[Callable, Callable]
     ]  # first(key, base), step(key, st, base)
-    one_process: bool  # it cannot share a population across processes
 
 
 ENGINES = {
@@ -44,29 +42,21 @@ ENGINES = {
             "mjx",
             "MJX, vmapped over the population and sharded over the host's devices",
             run.make_steps,
-            False,
         ),
         Engine(
             "native",
             "MuJoCo's C engine, the population by mujoco.rollout on all cores",
             native_search.make_steps,
-            True,
         ),
     )
 }
 
 
 def get(name: str) -> Engine:
-    """The engine named `name`; a one-line ConfigError for an unknown one or for the C engine in a
-    run over several processes."""
+    """The engine named `name`; a one-line ConfigError for an unknown one."""
     if name not in ENGINES:
         raise config.ConfigError(f"optimiser.engine: '{name}' is not one of {', '.join(ENGINES)}")
-    e = ENGINES[name]
-    if e.one_process and jax.process_count() > 1:
-        raise config.ConfigError(
-            f"optimiser.engine: '{name}' runs in one process; a run over {jax.process_count()} processes needs 'mjx'"
-        )
-    return e
+    return ENGINES[name]
 
 
 def check(name: str, command: str) -> Engine:

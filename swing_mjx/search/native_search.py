@@ -22,6 +22,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from .. import distributed
 from ..physics import controls, native, outcomes, simulate
 from . import jitter, problem, run
 
@@ -71,9 +72,10 @@ def evaluate(prob: problem.Problem, x: np.ndarray, threads: int | None = None) -
     """Fitness, total penalty (m/s) and Gx (m/s) of a population `x` (P, n) on the C engine (the
     config's integrator and step, its stop rule), as problem.batch_evaluate gives them on MJX:
     each the mean over the timing perturbations where `optimiser.timing_jitter_ms` is on
-    (jitter.py)."""
+    (jitter.py). In a run over several processes each process steps its own block of the members
+    and every process gets the whole population's results (distributed.shared)."""
     once = functools.partial(evaluate_each, prob, threads=threads)
-    return jitter.wrap(prob, once)(np.asarray(x, float))
+    return distributed.shared(jitter.wrap(prob, once))(np.asarray(x, float))
 
 
 def evaluate_each(prob: problem.Problem, x: np.ndarray, threads: int | None = None) -> tuple[np.ndarray, ...]:

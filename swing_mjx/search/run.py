@@ -18,7 +18,6 @@ from pathlib import Path
 from typing import Any
 
 import jax
-import jax.numpy as jnp
 import numpy as np
 
 from .. import distributed, runtime
@@ -60,7 +59,9 @@ def make_steps(prob: problem.Problem, evaluate: Callable | None = None) -> tuple
 
         def evaluate_tell(st, x, _base):
             f, pen, gx = evaluate(np.asarray(x))
-            return tell(st, x, jnp.asarray(f, x.dtype)), f, pen, gx
+            # numpy, not a device array: in a run over several processes it is the same on every
+            # process, a replicated input of the global `tell`
+            return tell(st, x, np.asarray(f, x.dtype)), f, pen, gx
 
     init = jax.jit(lambda key: strat.init(key, gp, pop), out_shardings=rep)
     ask = jax.jit(lambda key, st: strat.ask(key, st, gp), out_shardings=rep)
