@@ -33,24 +33,34 @@ class ConfigError(OneLineError):
     """A bad config key or value; the message is one line naming the key and the value."""
 
 
-def _pos(x: float) -> bool:
-    return x > 0
+@dataclass(frozen=True)
+class Rule:
+    """A value's range or choices: `test(value)`, and what it allows as an error names it."""
+
+    test: Any
+    allows: str
+
+    def __call__(self, value: Any) -> bool:
+        return bool(self.test(value))
 
 
-def _nonneg(x: float) -> bool:
-    return x >= 0
+def _at_least(lo: float) -> Rule:
+    return Rule(lambda v: v >= lo, f"at least {lo:g}")
 
 
-def _all_pos(v) -> bool:
-    return all(x > 0 for x in v)
+_pos = Rule(lambda x: x > 0, "greater than 0")
+_nonneg = _at_least(0)
+_all_pos = Rule(lambda v: all(x > 0 for x in v), "every element greater than 0")
+_all_nonneg = Rule(lambda v: min(v) >= 0, "every element at least 0")
+_fraction = Rule(lambda v: 0 < v <= 1, "greater than 0 and at most 1")
 
 
-def _one_of(*options: Any):
-    return lambda v: v in options
+def _one_of(*options: Any) -> Rule:
+    return Rule(lambda v: v in options, "one of " + ", ".join(str(o) for o in options))
 
 
-def _in(lo: float, hi: float):
-    return lambda v: lo <= v <= hi
+def _in(lo: float, hi: float) -> Rule:
+    return Rule(lambda v: lo <= v <= hi, f"from {lo:g} to {hi:g}")
 
 
 def _f(default: Any, unit: str, check=None, of: type | None = None, source: str | None = None) -> Any:
@@ -62,9 +72,10 @@ def _f(default: Any, unit: str, check=None, of: type | None = None, source: str 
     return field(default=default, metadata={"unit": unit, "check": check, "of": of, "source": source})
 
 
-def _held(v) -> bool:
-    """Four genes held (>= 0) or searched (-1), or none held ([])."""
-    return len(v) in (0, 4) and all(x >= 0 or x == -1 for x in v)
+_held = Rule(
+    lambda v: len(v) in (0, 4) and all(x >= 0 or x == -1 for x in v),
+    "[] or four values, each at least 0 (held) or -1 (searched)",
+)
 
 
 def _u(unit: str, check=None, source: str | None = None) -> Any:
@@ -128,7 +139,7 @@ class Muscle:
 
 @dataclass(frozen=True)
 class Muscles:
-    eccentric_max: float = _f(1.5, "x Tm", lambda v: v >= 1.0)
+    eccentric_max: float = _f(1.5, "x Tm", _at_least(1.0))
     # the eccentric branch's shape below eccentric_max: the van Soest & Bobbert-like hyperbola, or
     # eq. 3 as printed (singular at -omega_max/Gamma) clipped at eccentric_max (muscles.py)
     eccentric_form: str = _f("hyperbola", "hyperbola/printed", _one_of("hyperbola", "printed"))
@@ -196,7 +207,7 @@ class Shaft:
     cpm: float = _f(250.0, "cycles/min", _pos)
     # the named flexes' frequencies, L, A, R, S, X (butt clamped, head on)
     flex_cpm: tuple[float, ...] = _f([220.0, 235.0, 250.0, 265.0, 280.0], "cycles/min", _all_pos)
-    butt_tip_ratio: float = _f(3.5, "-", lambda v: v >= 1.0)
+    butt_tip_ratio: float = _f(3.5, "-", _at_least(1.0))
     damping_ratio: float = _f(0.03, "-", _nonneg)
     # how much of the butt the fitter's clamp holds when the cpm is measured (shaft.py: about 13 cm,
     # a frequency analyser's 5 in); the model itself is clamped over its rigid Club_Proximal
@@ -215,7 +226,7 @@ class Sim:
     gravity: float = _f(9.81, "m/s^2", _nonneg)
     # stop stepping once every member of a batch is past impact (and past the golfer reference's end)
     stop_at_impact: bool = _f(True, "true/false")
-    chunk_steps: int = _f(25, "steps between stop checks", lambda v: v >= 1)
+    chunk_steps: int = _f(25, "steps between stop checks", _at_least(1))
     # the CPU lowering of the batched evaluation (lowering.py): "auto" = on where jax runs on CPU
     lowering: str = _f("auto", "auto/on/off", _one_of("auto", "on", "off"))
     # the swing a command reports (simulate, the optimum of optimise/validate) is re-simulated on the
@@ -237,11 +248,9 @@ class TimingSection:
     # onset s, duration s per generator (torso, shoulder, arm, wrist): the default's speed optimum
     # (make run: the restarts from a driver's address with the wrist's stops, searched at RK4 0.5 ms
     # and polished, 2026-12-24; the paper's: 0, 0.07, 0.17, 0.16 s)
-    onset: tuple[float, float, float, float] = _f(
-        [0.014567, 0.084858, 0.053655, 0.0], "s", lambda v: min(v) >= 0
-    )
+    onset: tuple[float, float, float, float] = _f([0.014567, 0.084858, 0.053655, 0.0], "s", _all_nonneg)
     duration: tuple[float, float, float, float] = _f(
-        [0.391953, 0.321307, 0.317513, 0.00069], "s", lambda v: min(v) >= 0
+        [0.391953, 0.321307, 0.317513, 0.00069], "s", _all_nonneg
     )
     tm_scale: float = _f(1.0, "-", _pos)
     omega_scale: float = _f(1.0, "-", _pos)
@@ -321,38 +330,36 @@ class Optimiser:
     strategy: str = _f("restarts", "a name in strategies.STRATEGIES")
     # the C engine by default: MJX compiles RK4 for a minute or more on a CPU (engines.py)
     engine: str = _f("native", "a name in engines.ENGINES")
-    cma_sigma0: float = _f(0.3, "fraction of each variable's range (cmaes, restarts)", lambda v: 0 < v <= 1)
+    cma_sigma0: float = _f(0.3, "fraction of each variable's range (cmaes, restarts)", _fraction)
     # Hansen's TolX and TolFun (cmaes.py): a CMA-ES search has converged below these
     cma_tol_x: float = _f(1e-5, "fraction of each variable's range (cmaes, restarts)", _pos)
     cma_tol_fun: float = _f(1e-3, "fitness units (cmaes, restarts)", _pos)
     # restarts.py: the population in restart_instances groups, one CMA-ES each; the run has
     # converged once restart_agree searches ended within restart_agree_tol of the best (0: never,
     # the whole budget runs)
-    restart_instances: int = _f(4, "CMA-ES searches side by side (restarts)", lambda v: v >= 1)
-    restart_agree: int = _f(0, "searches (restarts; 0: off, the whole budget)", lambda v: v >= 0)
+    restart_instances: int = _f(4, "CMA-ES searches side by side (restarts)", _at_least(1))
+    restart_agree: int = _f(0, "searches (restarts; 0: off, the whole budget)", _nonneg)
     restart_agree_tol: float = _f(0.02, "fitness units (restarts)", _nonneg)
     # the run has converged once restart_stood searches begun after the best last rose by more than
     # restart_agree_tol have ended without raising it (0: never); experiments/2026-12-25_stop_rule
-    restart_stood: int = _f(0, "searches (restarts; 0: off)", lambda v: v >= 0)
+    restart_stood: int = _f(0, "searches (restarts; 0: off)", _nonneg)
     # a search restarts once its best rose by no more than restart_agree_tol over this many
     # generations (0: only on Hansen's tests); experiments/2026-12-25_stop_rule
-    restart_patience: int = _f(0, "generations (restarts; 0: off)", lambda v: v >= 0)
+    restart_patience: int = _f(0, "generations (restarts; 0: off)", _nonneg)
     # the odd groups restart at the best member seen, at this step (0: every restart uniform)
-    restart_near_best_sigma: float = _f(
-        0.0, "fraction of each variable's range (restarts)", lambda v: 0 <= v <= 1
-    )
+    restart_near_best_sigma: float = _f(0.0, "fraction of each variable's range (restarts)", _in(0, 1))
     # the GA's Spread test: converged once every variable's spread is below this (0: off, the
     # default, so the paper's GA runs its whole budget as it always has)
     ga_spread_tol: float = _f(0.0, "fraction of each variable's range (ga; 0: off)", _nonneg)
-    population: int = _f(64, "-", lambda v: v >= 4)  # the GA's 512 x 100 budget, as 64 x 800
-    generations: int = _f(800, "-", lambda v: v >= 1)
+    population: int = _f(64, "-", _at_least(4))  # the GA's 512 x 100 budget, as 64 x 800
+    generations: int = _f(800, "-", _at_least(1))
     elite: int = _f(4, "-", _nonneg)
-    tournament: int = _f(3, "-", lambda v: v >= 1)
+    tournament: int = _f(3, "-", _at_least(1))
     crossover_rate: float = _f(0.9, "-", _in(0, 1))
     mutation_rate: float = _f(0.2, "-", _in(0, 1))
     mutation_decay: float = _f(2.0, "-", _nonneg)
     seed: int = _f(0, "-", _in(0, 2**32 - 1))
-    checkpoint_every: int = _f(10, "generations", lambda v: v >= 1)
+    checkpoint_every: int = _f(10, "generations", _at_least(1))
     # stop once the best has gained no more than plateau_tolerance over plateau_generations
     # generations (0: run every generation; the generation count stays the ceiling)
     # 0 for the restarts, whose best waits hundreds of generations between basins; the GA's 30 (20
@@ -373,8 +380,8 @@ class Optimiser:
     # polish_steps is its generations (cmaes) or steps (adam), 0: off
     polish_method: str = _f("cmaes", "cmaes/adam", _one_of("cmaes", "adam"))
     polish_steps: int = _f(200, "-", _nonneg)
-    polish_sigma: float = _f(0.1, "fraction of each variable's range (cmaes)", lambda v: 0 < v <= 1)
-    polish_members: int = _f(32, "- (cmaes)", lambda v: v >= 4)
+    polish_sigma: float = _f(0.1, "fraction of each variable's range (cmaes)", _fraction)
+    polish_members: int = _f(32, "- (cmaes)", _at_least(4))
     # it stops where Hansen's tests hold for it (at cma_tol_fun, cma_tol_x), and with a patience once
     # its best rose by no more than cma_tol_fun over that many generations (0: off; a stall is no
     # sign of the end here: experiments/2026-12-25_stop_rule)
@@ -384,8 +391,8 @@ class Optimiser:
     # the fitness as a golfer repeats the swing (jitter.py, beyond the paper): each member scored
     # as the mean over timing_jitter_samples draws of N(0, timing_jitter_ms) on its onsets and
     # durations (0: off, the paper's one swing)
-    timing_jitter_ms: float = _f(0.0, "ms (0: off)", lambda v: 0 <= v <= 20)
-    timing_jitter_samples: int = _f(8, "draws, in pairs of opposite sign", lambda v: 1 <= v <= 64)
+    timing_jitter_ms: float = _f(0.0, "ms (0: off)", _in(0, 20))
+    timing_jitter_samples: int = _f(8, "draws, in pairs of opposite sign", _in(1, 64))
     timing_jitter_seed: int = _f(0, "-", _in(0, 2**32 - 1))
     devices: int = _f(0, "0 = all host cores", _nonneg)
 
@@ -407,10 +414,13 @@ class Sweep:
     flexes: tuple[str, ...] = _f(
         ["L", "A", "R", "S", "X", "rigid"],
         "L/A/R/S/X/rigid",
-        lambda v: len(v) > 0 and all(f in ("L", "A", "R", "S", "X", "rigid") for f in v),
+        Rule(
+            lambda v: len(v) > 0 and all(f in ("L", "A", "R", "S", "X", "rigid") for f in v),
+            "a non-empty list of L, A, R, S, X, rigid",
+        ),
     )
-    generations: int = _f(20, "-", lambda v: v >= 1)
-    population: int = _f(128, "-", lambda v: v >= 4)
+    generations: int = _f(20, "-", _at_least(1))
+    population: int = _f(128, "-", _at_least(4))
     # any config keys (sweeps/points.py): grid axes "KEY=V1,V2,..." run as a Cartesian product,
     # crossed with points "KEY=V KEY=V ..." whose keys move together; both empty: a grid over
     # `flexes`
@@ -502,13 +512,19 @@ def _coerce(key: str, value: Any, default: Any, of: type | None = None) -> Any:
     raise bad("unsupported type")
 
 
+def allowed(f: dataclasses.Field) -> str:
+    """What a field allows, in words: its rule's range or choices, with its unit."""
+    rule, unit = f.metadata["check"], f.metadata["unit"]
+    says = rule.allows if isinstance(rule, Rule) else "a value its check accepts"
+    return says if says.startswith("one of") or unit in ("-", "") else f"{says} (unit: {unit})"
+
+
 def _check(cfg: Config) -> Config:
     for name, sec in sections(cfg).items():
         for k, f in keys(sec).items():
             v, check = getattr(sec, k), f.metadata["check"]
             if check is not None and not check(v):
-                unit = f.metadata["unit"]
-                raise ConfigError(f"config key '{name}.{k}': value out of range (got {v!r}, unit {unit})")
+                raise ConfigError(f"config key '{name}.{k}': {v!r} is not allowed: {allowed(f)}")
     t, sim = cfg.timing, cfg.sim
     for joint, on in zip(JOINTS, t.onset):
         if on >= sim.horizon:

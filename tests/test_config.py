@@ -98,3 +98,29 @@ def test_golfer_path_is_relative_to_its_config_and_saved_absolute(tmp_path, monk
     saved.parent.mkdir()
     saved.write_text(config.to_toml(cfg))
     assert config.load(saved) == cfg
+
+
+@pytest.mark.parametrize(
+    "setting, says",
+    [
+        ("ball.cor=1.5", "config key 'ball.cor': 1.5 is not allowed: from 0 to 1"),
+        ("optimiser.population=0", "config key 'optimiser.population': 0 is not allowed: at least 4"),
+        (
+            'shaft.flex="Q"',
+            "config key 'shaft.flex': 'Q' is not allowed: one of L, A, R, S, X, rigid, custom",
+        ),
+        ("sim.dt=-1", "config key 'sim.dt': -1.0 is not allowed: greater than 0 (unit: s)"),
+    ],
+)
+def test_a_value_out_of_its_range_names_the_range(setting, says):
+    with pytest.raises(config.ConfigError) as e:
+        config.load("configs/paper.toml", [setting])
+    assert str(e.value) == says
+
+
+def test_every_checked_key_says_what_it_allows():
+    """Every range or choice check is a Rule, so its error can name what is allowed."""
+    for name, sec in config.sections(config.Config()).items():
+        for k, f in config.keys(sec).items():
+            check = f.metadata["check"]
+            assert check is None or isinstance(check, config.Rule), f"{name}.{k}"

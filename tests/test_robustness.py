@@ -172,7 +172,8 @@ def test_sweep_table_has_a_header_and_a_status():
 def test_an_unknown_flex_is_refused(capsys):
     rc, _, err = _cli(capsys, "sweep", "configs/shaft_sweep.toml", "--quick", "--set", 'sweep.flexes=["Q"]')
     assert rc == 2 and err.strip().splitlines() == [
-        "swing-mjx: error: config key 'sweep.flexes': value out of range (got ('Q',), unit L/A/R/S/X/rigid)"
+        "swing-mjx: error: config key 'sweep.flexes': ('Q',) is not allowed: a non-empty list of L, A, R, S, X, rigid "
+        "(unit: L/A/R/S/X/rigid)"
     ]
 
 

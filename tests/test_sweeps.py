@@ -74,7 +74,7 @@ def test_grid_and_points_expand_in_order():
         ),
         (
             ['sweep.grid=["timing.tm_scale=-1"]'],
-            "sweep point 'timing.tm_scale=-1': config key 'timing.tm_scale': value out of range (got -1.0, unit -)",
+            "sweep point 'timing.tm_scale=-1': config key 'timing.tm_scale': -1.0 is not allowed: greater than 0",
         ),
         (
             ['sweep.grid=["geometry.top_arm_azimuth_deg=30"]'],
