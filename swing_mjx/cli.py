@@ -445,12 +445,33 @@ def _input_error(args: argparse.Namespace) -> tuple[str | None, object]:
         return rundir.unfinished(args.run_dir), None
     if not hasattr(args, "set"):
         return None, None
+    ignored = _ignored_keys(args)
+    if ignored:
+        return ignored, None
     try:
         cfg = config.load(args.config, args.set)
         geometry.derive(cfg.geometry, cfg.segments, cfg.initial.q_deg)
     except (config.ConfigError, geometry.GeometryError) as e:
         return str(e), None
     return None, cfg
+
+
+# a sweep searches every point with its own budget: these keys of `optimise` are not read by it
+SWEEP_BUDGET = {"optimiser.generations": "sweep.generations", "optimiser.population": "sweep.population"}
+
+
+def _ignored_keys(args: argparse.Namespace) -> str | None:
+    """A `--set` of a key the command would not read, as the one line that says which key it reads."""
+    if args.cmd != "sweep":
+        return None
+    for s in args.set:
+        key = s.split("=", 1)[0].strip()
+        if key in SWEEP_BUDGET:
+            return (
+                f"--set {key}: a sweep searches each point with its own budget and does not read {key}; "
+                f"set {SWEEP_BUDGET[key]} instead"
+            )
+    return None
 
 
 def _errors() -> tuple[type[Exception], ...]:

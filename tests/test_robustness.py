@@ -169,6 +169,18 @@ def test_sweep_table_has_a_header_and_a_status():
     assert lines[0].split() == list(sweep.COLS) and lines[1].split()[7] == "miss"
 
 
+@pytest.mark.parametrize(
+    "key, reads",
+    [("optimiser.generations", "sweep.generations"), ("optimiser.population", "sweep.population")],
+)
+def test_a_sweep_refuses_a_budget_it_would_ignore(capsys, key, reads):
+    rc, _, err = _cli(capsys, "sweep", "configs/shaft_sweep.toml", "--quick", "--set", f"{key}=2")
+    assert rc == 2 and err.strip().splitlines() == [
+        f"swing-mjx: error: --set {key}: a sweep searches each point with its own budget and does not read "
+        f"{key}; set {reads} instead"
+    ]
+
+
 def test_an_unknown_flex_is_refused(capsys):
     rc, _, err = _cli(capsys, "sweep", "configs/shaft_sweep.toml", "--quick", "--set", 'sweep.flexes=["Q"]')
     assert rc == 2 and err.strip().splitlines() == [
@@ -192,6 +204,13 @@ def test_a_golfer_file_in_milliseconds_is_named_with_the_unit(tmp_path):
     with pytest.raises(kinematics.KinematicsError) as e:
         kinematics.load(p, 12.0, 6)
     assert f"golfer file '{p}'" in str(e.value) and "milliseconds" in str(e.value)
+    # named in a config, the error leads with the key that named the file
+    cfg = config.load("configs/validate.toml", [f"golfer.csv='{p}'"])
+    with pytest.raises(kinematics.KinematicsError) as e:
+        kinematics.from_config(cfg.golfer)
+    assert str(e.value).startswith(f"config key 'golfer.csv': golfer file '{p}': ") and "milliseconds" in str(
+        e.value
+    )
     coarse = tmp_path / "coarse.csv"
     tc = np.linspace(0.0, 6.0, 61)  # 10 samples a second: a Nyquist of 5 Hz
     kinematics.write_csv(coarse, tc, np.column_stack([20 * tc, 30 * tc, 40 * tc]))

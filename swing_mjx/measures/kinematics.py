@@ -190,10 +190,14 @@ def load(path: str | Path, cutoff_hz: float, degree: int, start: str = "torso") 
 
 
 def from_config(golfer_cfg: config.Golfer) -> GolferFit:
-    """The config's golfer (`[golfer]`), fitted; ConfigError if none is named."""
+    """The config's golfer (`[golfer]`), fitted; ConfigError if none is named, and a bad file's
+    KinematicsError led by the key that named it."""
     if not golfer_cfg.csv:
         raise config.ConfigError("config key 'golfer.csv': the validation run needs a golfer file (got '')")
-    return load(golfer_cfg.csv, golfer_cfg.cutoff_hz, golfer_cfg.poly_degree, golfer_cfg.start)
+    try:
+        return load(golfer_cfg.csv, golfer_cfg.cutoff_hz, golfer_cfg.poly_degree, golfer_cfg.start)
+    except KinematicsError as e:  # the key that named the file, so a user knows what to change
+        raise KinematicsError(f"config key 'golfer.csv': {e}") from None
 
 
 def write_csv(path: str | Path, times: np.ndarray, ang: np.ndarray, comment: str = "") -> None:
