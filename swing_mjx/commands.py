@@ -177,8 +177,13 @@ def optimise(
 
 
 def _resume_hint(out: Path | None, argv: list[str] | None) -> str:
-    if out is None or not (out / checkpoints.CHECKPOINT).is_file():
+    """The command that goes on after a failed write: with no checkpoint yet, the same command
+    with --force (the partial run directory is moved aside, never deleted), else --resume."""
+    if out is None:
         return "make room and run the command again"
+    if not (out / checkpoints.CHECKPOINT).is_file():
+        again = rundir.again(argv or ["swing-mjx", "optimise"], "--force")
+        return f"make room and start it again with `{again}` (what it wrote is moved aside)"
     return f"make room and continue with `{_again(argv)}`"
 
 

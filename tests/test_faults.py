@@ -126,6 +126,31 @@ def test_a_full_disk_at_a_checkpoint_stops_in_one_line_and_keeps_the_previous_on
     assert not (out / (checkpoints.CHECKPOINT + ".tmp")).exists() and not (out / "best.json").exists()
 
 
+def test_a_full_disk_at_the_first_checkpoint_ends_with_a_command_that_then_works(
+    tmp_path, monkeypatch, capsys
+):
+    """No checkpoint written yet: the line's command starts the run again (the partial run moved
+    aside), where the same command without a flag would be refused as a run directory in use."""
+    out = tmp_path / "full"
+    savez = np.savez
+
+    def full_once(f, **arrays):
+        monkeypatch.setattr(run.np, "savez", savez)
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(run.np, "savez", full_once)
+    argv = ["optimise", "configs/quick.toml", "--out", str(out)] + [
+        arg for s in SMALL for arg in ("--set", s)
+    ]
+    monkeypatch.setattr(sys, "argv", ["swing-mjx", *argv])
+    assert cli.main(argv) == rundir.EXIT_WRITE_FAILED
+    line = [x for x in capsys.readouterr().err.splitlines() if x.startswith("swing-mjx: error:")][-1]
+    command = line.split("`")[1].split()
+    assert command[0] == "swing-mjx" and command[-1] == "--force", line
+    assert cli.main(command[1:]) == 0  # the command it names runs
+    assert (out / "best.json").is_file() and (tmp_path / "full.1").is_dir()
+
+
 def _config():
     from swing_mjx import config
 
