@@ -52,9 +52,21 @@ def test_a_diverging_report_keeps_stdout_json_and_the_cwd_clean(capsys, tmp_path
     # the report's step diverges; the search's own step does not (it reaches the ball's plane)
     assert rc == 0 and r["status"] == "diverged" and r["search"]["status"] in ("impact", "miss")
     assert "MuJoCo warning: Nan, Inf or huge value in QACC" in err and "QACC" not in out
+    assert err.count("MuJoCo warning") == 1  # once, not once a step
     assert "sim.report_dt" in report.headline(r) and "sim.dt " not in report.headline(r)
     assert r["headline"] == report.headline(r)  # the JSON carries the text's hint itself
     assert list(tmp_path.iterdir()) == []  # no MUJOCO_LOG.TXT
+
+
+def test_a_diverged_swing_still_writes_its_files(capsys, tmp_path):
+    """A swing that goes non-finite mid-way: its figures are drawn up to where it did (the grip's
+    load, stopped there, once crashed the figure) and the run ends normally."""
+    over = ["--set", "sim.dt=0.01", "--set", "sim.report_dt=0.01"]
+    over += ["--set", "sim.integrator='euler'", "--set", "sim.report_integrator='euler'"]
+    rc, _, err = _cli(capsys, "simulate", PAPER, "--out", str(tmp_path / "s"), *over)
+    assert rc == 0, err
+    assert json.loads((tmp_path / "s" / "summary.json").read_text())["status"] == "diverged"
+    assert (tmp_path / "s" / "fig9b_grip_loads.png").is_file()
 
 
 @pytest.mark.parametrize("key, value", [("sim.dt", "0.02"), ("sim.report_dt", "0.02")])

@@ -90,7 +90,7 @@ def grip_loads(rows: np.ndarray, series: np.ndarray, out: Path, t_impact: float 
     """The arm's force and couple on the hand and grip at the wrist, in the club's frame
     (measures/loads.py), through the downswing, with the shaft's toe-up deflection beside the
     couples (it follows the couple about the face normal, the wrist hinge's axis)."""
-    n = len(_upto(rows, t_impact))
+    n = min(len(_upto(rows, t_impact)), len(series))  # a diverged swing's series stops where it did
     t, s = rows[:n, COL["t"]], series[:n]
     fig, axs = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
     for j, lab in enumerate(("pull toward the hands", "toward the toe", "toward the face (lead)")):

@@ -6,7 +6,8 @@ population with `mujoco.rollout`, one step at a time for all members at once (th
 each member's joint speeds every step), on all cores.
 
 MuJoCo's own warnings (e.g. "Nan, Inf or huge value in QACC" when a step is unstable) go to stderr
-through `mujoco.set_mju_user_warning`, never to stdout (where a `--json` command prints) nor to a
+through `mujoco.set_mju_user_warning`, each kind once a swing or population (an unstable swing
+warns at every step), never to stdout (where a `--json` command prints) nor to a
 `MUJOCO_LOG.TXT` in the working directory; the instability itself is read from `MjData.warning`.
 """
 
@@ -23,11 +24,20 @@ from ..names import PAPER_OFFSET
 from . import controls, model, muscles, outcomes, simulate
 
 _quiet = [False]  # `diverges` reads the instability itself; its caller says it in one line
+_said: set[str] = set()  # the kinds of warning this swing said already: an unstable one warns every step
 
 
 def _warn(msg: str) -> None:
-    if not _quiet[0]:
-        print(f"MuJoCo warning: {msg}", file=sys.stderr, flush=True)
+    """MuJoCo's warning on stderr, once of each kind a swing (its text up to the DOF and time)."""
+    kind = msg.split(" at DOF")[0].split(" Time =")[0]
+    if _quiet[0] or kind in _said:
+        return
+    _said.add(kind)
+    print(
+        f"MuJoCo warning: {msg} (said once: later warnings like it are not shown)",
+        file=sys.stderr,
+        flush=True,
+    )
 
 
 mujoco.set_mju_user_warning(_warn)
@@ -59,6 +69,7 @@ def trajectory(
     genes `genes` (scales not among them from the config's [timing]) on the C engine."""
     m = built.mj
     d = mujoco.MjData(m)
+    _said.clear()  # a new swing: its warnings are said again
     d.qpos[:], d.qvel[:] = built.qpos_init, built.qvel_init
     oc = outcomes.consts_from(built)
     law = Law(cfg, genes)
@@ -159,6 +170,7 @@ def steps(
     from mujoco import rollout
 
     law = Law(cfg, genes)
+    _said.clear()  # a new population: its warnings are said again
     p_size = law.onset.shape[0]
     threads = threads or os.cpu_count() or 1
     datas = [mujoco.MjData(mj_model) for _ in range(threads)]
