@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 import sys
 from pathlib import Path
@@ -219,16 +217,6 @@ def export_model(cfg: config.Config, path: Path, force: bool) -> int:
     return 0
 
 
-def _number(v: str):
-    """A CSV cell as a number where it is one (empty: None), else the text."""
-    if v == "":
-        return None
-    try:
-        return float(v)
-    except ValueError:
-        return v
-
-
 def _read_run(run_dir: Path) -> tuple[config.Config, dict, str]:
     """A finished run directory's config, result and kind ("optimise", "simulate" or "sweep")."""
     if not (run_dir / "config.toml").is_file():
@@ -250,12 +238,13 @@ def finished_run(cmd: str, run_dir: Path, as_json: bool) -> int:
     cfg, res, kind = _read_run(run_dir)
     if cmd == "report":
         if kind == "sweep":
-            text = (run_dir / "sweep.csv").read_text()
+            from .studies.sweeps import table
+
+            rows = table.read_csv(run_dir / "sweep.csv")
             if as_json:
-                rows = [{k: _number(v) for k, v in r.items()} for r in csv.DictReader(io.StringIO(text))]
                 print(report.to_json({"kind": "sweep", "rows": rows}))
             else:
-                print(text, end="")
+                print(table.format_table(rows, table.grid_keys(rows)))
         elif as_json:
             print(report.to_json(res))
         else:

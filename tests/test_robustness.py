@@ -174,6 +174,52 @@ def test_report_json_of_a_sweep_is_json(tmp_path, capsys):
     assert r["rows"][0]["status"] == "impact"
 
 
+def test_a_sweeps_report_types_its_values_and_prints_the_sweeps_table(tmp_path, capsys):
+    """`report` on a sweep: booleans and integers as such in the JSON, and the text is the table
+    `sweep` printed, not the CSV."""
+    from swing_mjx.studies.sweeps import table
+
+    d = tmp_path / "sweep"
+    d.mkdir()
+    (d / "config.toml").write_text(config.to_toml(config.Config()))
+    rows = [
+        {
+            "point": i,
+            "group": 0,
+            "shaft.cpm": cpm,
+            "status": "impact",
+            "search_best_fitness": 40.5 + i,
+            "generations_run": 20,
+            "fitness": 40.1 + i,
+            "impact": True,
+            "clubhead_velocity_mps.x": 40.2 + i,
+            "dynamic_loft_deg": 12.5,
+            "face_angle_deg": -1.0,
+            "checks_passed": "14/24",
+            "check.gx_mps.pass": i == 1,
+        }
+        for i, cpm in enumerate((230.0, 270.0))
+    ]
+    table.write_csv(d / "sweep.csv", rows)
+    rc, out, _ = _cli(capsys, "report", str(d), "--json")
+    got = json.loads(out)["rows"]
+    assert rc == 0 and got[0]["impact"] is True and got[1]["check.gx_mps.pass"] is True
+    assert got[0]["point"] == 0 and isinstance(got[0]["point"], int) and got[0]["generations_run"] == 20
+    assert got[1]["shaft.cpm"] == 270.0 and got[0]["checks_passed"] == "14/24"
+    rc, out, _ = _cli(capsys, "report", str(d))
+    assert rc == 0 and out.strip() == table.format_table(table.read_csv(d / "sweep.csv"), ["shaft.cpm"])
+    assert out.splitlines()[0].split() == [
+        "point",
+        "shaft.cpm",
+        "status",
+        "fitness",
+        "gx",
+        "dynamic_loft_deg",
+        "face_angle_deg",
+        "checks_passed",
+    ]
+
+
 def test_sweep_table_has_a_header_and_a_status():
     row = ["R", 250.0, 250.1, 191.0, 123.0, 55.0, "optimised", "miss", 46.8, 51.3, -4.3, -7.1, 52.0, 0.35]
     row += [-15.0, 7.0, 0.0, -24.0, -3.0, 8.0]

@@ -93,6 +93,37 @@ def write_csv(path: Path, rows: list[dict]) -> list[str]:
     return cols
 
 
+def _typed(cell: str) -> Any:
+    """A CSV cell as the value it was written from: empty None, true/false a bool, an integer an
+    int, a number a float, else the text."""
+    if cell == "":
+        return None
+    if cell in ("true", "false"):
+        return cell == "true"
+    try:
+        return int(cell)
+    except ValueError:
+        pass
+    try:
+        return float(cell)
+    except ValueError:
+        return cell
+
+
+def read_csv(path: Path) -> list[dict]:
+    """A written sweep.csv's rows, each cell typed back (`_typed`)."""
+    with open(path, newline="") as fh:
+        return [{k: _typed(v) for k, v in r.items()} for r in csv.DictReader(fh)]
+
+
+def grid_keys(rows: list[dict]) -> list[str]:
+    """The point's keys: the columns between `group` and `status` (`row`'s order)."""
+    cols = columns(rows)
+    if "group" not in cols or "status" not in cols:
+        return []
+    return cols[cols.index("group") + 1 : cols.index("status")]
+
+
 def format_table(rows: list[dict], keys: list[str]) -> str:
     """What a sweep prints on stdout: a point's keys and its headline figures."""
     show = [
