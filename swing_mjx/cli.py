@@ -408,7 +408,7 @@ def _checked(args: argparse.Namespace, cfg):
     resume = getattr(args, "resume", False)
     if not distributed.writer():  # only process 0 writes the run directory
         return cfg, None
-    need = "config.toml" if args.cmd == "sweep" else checkpoints.CHECKPOINT
+    need = rundir.CONFIG if args.cmd == "sweep" else checkpoints.CHECKPOINT
     lock = rundir.claim(out, resume, args.force, need if resume else None, config.to_toml(cfg))
     return cfg, lock
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
@@ -35,15 +34,21 @@ def simulate_one(cfg: config.Config, out: Path | None, as_json: bool, argv: list
 def _simulate_into(cfg: config.Config, out: Path | None, as_json: bool, argv: list[str] | None) -> None:
     prob = problem.make_problem(cfg)
     rep, traj = analysis.analyse(prob, analysis.config_member(prob), log=_log)
-    print(report.to_json(rep) if as_json else report.format_report(rep))
+    print(
+        report.to_json({"schema_version": rundir.SCHEMA_VERSION, **rep})
+        if as_json
+        else report.format_report(rep)
+    )
     if out is not None:
-        (out / "config.toml").write_text(config.to_toml(cfg))
+        rd = rundir.RunDir(out)
+        rd.config.write_text(config.to_toml(cfg))
         rundir.record(out, cfg, argv)
         _log("writing the trajectory, its exports and figures ...")
         swingfiles.write_swing(out, prob, traj, rep)
         pages.run_page(out, rep, "simulate")
-        report.save_json(out / "summary.json", rep)  # last: a directory without it is not a finished run
-        _log(f"wrote {out}/: summary.json, {swingfiles.SWING_FILES}, index.html")
+        # last: a directory without it is not a finished run
+        report.save_json(rd.summary, {"schema_version": rundir.SCHEMA_VERSION, **rep})
+        _log(f"wrote {out}/: {rundir.SUMMARY}, {swingfiles.SWING_FILES}, {rundir.PAGE}")
 
 
 def _polish(prob: problem.Problem, best: np.ndarray) -> dict | None:
@@ -66,19 +71,20 @@ def _polish(prob: problem.Problem, best: np.ndarray) -> dict | None:
 
 
 def _save_optimum(out: Path, prob: problem.Problem, res: dict, result: dict, traj, best: np.ndarray) -> None:
-    """The run's files, `best.json` last: a directory without it is not a finished run."""
-    (out / "best.json").unlink(missing_ok=True)  # a resumed run's earlier one, until this one is whole
-    checkpoints.write_history(out / "history.csv", res["history"])
+    """The run's files, its result last: a directory without it is not a finished run."""
+    rd = rundir.RunDir(out)
+    rd.best.unlink(missing_ok=True)  # a resumed run's earlier one, until this one is whole
+    checkpoints.write_history(rd.history, res["history"])
     _log("writing the trajectory, its exports and figures ...")
     swingfiles.write_swing(out, prob, traj, result["report"])
     plots.convergence(res["history"], out, prob.objective.unit)
     if prob.golfer is not None:
         plots.golfer_fit(prob.golfer, traj[0], out)
     pages.run_page(out, result, "optimise")
-    report.save_json(out / "best.json", result)
+    report.save_json(rd.best, result)
     _log(
-        f"results in {out}/: best.json, history.csv, checkpoint.npz, convergence.png, {swingfiles.SWING_FILES}, "
-        "index.html"
+        f"results in {out}/: {rundir.BEST}, {rundir.HISTORY}, {rundir.CHECKPOINT}, convergence.png, "
+        f"{swingfiles.SWING_FILES}, {rundir.PAGE}"
     )
 
 
@@ -94,9 +100,10 @@ def _continue_line(e: runtime.Interrupted, out: Path | None, argv: list[str] | N
 def _result(
     prob: problem.Problem, res: dict, best: np.ndarray, fitness: float, rep: dict, polish: dict | None
 ) -> dict:
-    """best.json's content: the optimum, its report and how the search ended."""
+    """The result file's content (rundir.BEST): the optimum, its report and how the search ended."""
     opt = prob.cfg.optimiser
     result = {
+        "schema_version": rundir.SCHEMA_VERSION,
         "objective": opt.objective,
         "status": rep["status"],
         "variables": dict(zip(prob.names, map(float, best))),
@@ -148,7 +155,7 @@ def optimise(
 ) -> int:
     writer = distributed.writer()
     if out is not None and writer:
-        (out / "config.toml").write_text(config.to_toml(cfg))
+        rundir.RunDir(out).config.write_text(config.to_toml(cfg))
         rundir.record(out, cfg, argv)
     _log("building the model ...")
     prob = problem.make_problem(cfg)
@@ -219,18 +226,19 @@ def export_model(cfg: config.Config, path: Path, force: bool) -> int:
 
 def _read_run(run_dir: Path) -> tuple[config.Config, dict, str]:
     """A finished run directory's config, result and kind ("optimise", "simulate" or "sweep")."""
-    if not (run_dir / "config.toml").is_file():
-        raise rundir.RunDirError(f"'{run_dir}': no config.toml (not a run directory)")
-    cfg = config.load(run_dir / "config.toml")
-    for name, kind in (("best.json", "optimise"), ("summary.json", "simulate")):
-        if (run_dir / name).is_file():
-            try:
-                return cfg, json.loads((run_dir / name).read_text()), kind
-            except ValueError as e:
-                raise rundir.RunDirError(f"'{run_dir / name}': not valid JSON ({e})") from None
-    if (run_dir / "sweep.csv").is_file():
+    rd = rundir.RunDir(run_dir)
+    if not rd.config.is_file():
+        raise rundir.RunDirError(f"'{run_dir}': no {rundir.CONFIG} (not a run directory)")
+    cfg = config.load(rd.config)
+    found = rd.result()
+    if found is not None:
+        kind, path = found
+        return cfg, rundir.read_result(path), kind
+    if rd.sweep.is_file():
         return cfg, {}, "sweep"
-    raise rundir.RunDirError(f"'{run_dir}': no best.json, summary.json or sweep.csv (unfinished run?)")
+    raise rundir.RunDirError(
+        f"'{run_dir}': no {rundir.BEST}, {rundir.SUMMARY} or {rundir.SWEEP} (unfinished run?)"
+    )
 
 
 def finished_run(cmd: str, run_dir: Path, as_json: bool) -> int:
@@ -240,7 +248,7 @@ def finished_run(cmd: str, run_dir: Path, as_json: bool) -> int:
         if kind == "sweep":
             from .studies.sweeps import table
 
-            rows = table.read_csv(run_dir / "sweep.csv")
+            rows = table.read_csv(rundir.RunDir(run_dir).sweep)
             if as_json:
                 print(report.to_json({"kind": "sweep", "rows": rows}))
             else:
@@ -257,15 +265,16 @@ def finished_run(cmd: str, run_dir: Path, as_json: bool) -> int:
         return 0
     rep = res["report"] if kind == "optimise" else res
     obj = objectives.get(res.get("objective", "speed"))
+    rd = rundir.RunDir(run_dir)
     try:
-        z = np.load(run_dir / "trajectory.npz")
+        z = np.load(rd.trajectory())
         rows, pts, ball = z["samples"], z["skeleton"], z["ball"]
         grip = z["grip_load"] if "grip_load" in z else None  # runs written before the grip's load
     except (OSError, KeyError, ValueError) as e:
-        raise rundir.RunDirError(f"'{run_dir}/trajectory.npz': unreadable ({e})") from None
+        raise rundir.RunDirError(f"'{rd.trajectory()}': unreadable ({e})") from None
     paths = swingfiles.draw_swing(run_dir, rows, pts, ball, rep, ball_cfg=cfg.ball, grip=grip)
-    if (run_dir / "history.csv").is_file():
-        hist = np.loadtxt(run_dir / "history.csv", delimiter=",", skiprows=1, ndmin=2)
+    if rd.history.is_file():
+        hist = np.loadtxt(rd.history, delimiter=",", skiprows=1, ndmin=2)
         paths.append(plots.convergence(hist, run_dir, obj.unit))
     if obj.uses_golfer and cfg.golfer.csv:
         from .measures import kinematics

@@ -22,14 +22,99 @@ import platform
 import subprocess
 import sys
 from collections.abc import Callable
+from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
 
 from . import config
 
 LOCK = ".lock"
-FINISHED = ("best.json", "summary.json", "sweep.csv")  # the file a run writes last, by kind
+CONFIG = "config.toml"
+PROVENANCE = "provenance.json"
+BEST = "best.json"  # an optimisation's result (optimise, validate)
+SUMMARY = "summary.json"  # one swing's report (simulate)
+SWEEP = "sweep.csv"  # a sweep's table
+HISTORY = "history.csv"
 CHECKPOINT = "checkpoint.npz"  # a run's checkpoint (search/checkpoints.py writes it)
+TRAJECTORY = "trajectory"  # .npz, .csv and .mot: the swing's samples
+MODEL = "model.xml"
+PAGE = "index.html"
+FINISHED = (BEST, SUMMARY, SWEEP)  # the file a run writes last, by kind
+# the layout of best.json and summary.json: bumped when a field changes meaning or goes; a file
+# without it is the layout before the version (read as 1)
+SCHEMA_VERSION = 1
+
+
+@dataclass(frozen=True)
+class RunDir:
+    """The directory `root` of one optimise, validate or simulate run: where each of its files
+    lives, by what it holds (a sweep's layout is sweeps/sweepdir.SweepDir's)."""
+
+    root: Path
+
+    @property
+    def config(self) -> Path:
+        return self.root / CONFIG
+
+    @property
+    def provenance(self) -> Path:
+        return self.root / PROVENANCE
+
+    @property
+    def best(self) -> Path:
+        return self.root / BEST
+
+    @property
+    def summary(self) -> Path:
+        return self.root / SUMMARY
+
+    @property
+    def sweep(self) -> Path:
+        return self.root / SWEEP
+
+    @property
+    def history(self) -> Path:
+        return self.root / HISTORY
+
+    @property
+    def checkpoint(self) -> Path:
+        return self.root / CHECKPOINT
+
+    @property
+    def model(self) -> Path:
+        return self.root / MODEL
+
+    @property
+    def page(self) -> Path:
+        return self.root / PAGE
+
+    def trajectory(self, ext: str = "npz", prefix: str = "") -> Path:
+        return self.root / f"{prefix}{TRAJECTORY}.{ext}"
+
+    def result(self) -> tuple[str, Path] | None:
+        """The kind ("optimise" or "simulate") and file of a finished run's result, or None."""
+        for kind, path in (("optimise", self.best), ("simulate", self.summary)):
+            if path.is_file():
+                return kind, path
+        return None
+
+
+def read_result(path: Path) -> dict:
+    """A best.json or summary.json, refused in one line where a newer package wrote it in a layout
+    this one does not know (its `schema_version`); a file from before the version reads as is."""
+    try:
+        res = json.loads(path.read_text())
+    except (OSError, ValueError) as e:
+        raise RunDirError(f"'{path}': unreadable ({e})") from None
+    version = res.get("schema_version", 1) if isinstance(res, dict) else None
+    if not isinstance(version, int) or version > SCHEMA_VERSION:
+        raise RunDirError(
+            f"'{path}': schema_version {version!r}, written by a newer swing-mjx (this one reads up to "
+            f"{SCHEMA_VERSION}): update the package to read it"
+        )
+    return res
+
+
 PACKAGES = ("swing-mjx", "jax", "jaxlib", "mujoco", "mujoco-mjx", "numpy", "scipy", "optax", "matplotlib")
 
 
@@ -82,14 +167,14 @@ def set_aside(out: Path) -> Path:
     return kept
 
 
-STARTED = {"config.toml", "provenance.json"}  # what a run writes before its first checkpoint
+STARTED = {CONFIG, PROVENANCE}  # what a run writes before its first checkpoint
 
 
 def _stopped_before_a_checkpoint(out: Path, files: list[str], config_text: str | None) -> bool:
     """`out` holds only the start of this same run: stopped (killed) before its first checkpoint."""
-    if config_text is None or not set(files) <= STARTED or "config.toml" not in files:
+    if config_text is None or not set(files) <= STARTED or CONFIG not in files:
         return False
-    return (out / "config.toml").read_text() == config_text
+    return (out / CONFIG).read_text() == config_text
 
 
 def claim(
@@ -206,7 +291,7 @@ def provenance(cfg: config.Config, argv: list[str] | None = None) -> dict:
 
 def record(out: Path, cfg: config.Config, argv: list[str] | None = None) -> None:
     """Append this invocation to `out/provenance.json`."""
-    path = out / "provenance.json"
+    path = out / PROVENANCE
     runs = []
     if path.exists():
         try:
@@ -230,11 +315,11 @@ def resume_command(out: Path) -> str:
     """The command that continues the run in `out`: its last recorded command line (from
     `provenance.json`) with `--resume`, else `optimise` of its saved config."""
     try:
-        command = [str(w) for w in json.loads((out / "provenance.json").read_text())["runs"][-1]["command"]]
+        command = [str(w) for w in json.loads((out / PROVENANCE).read_text())["runs"][-1]["command"]]
         command[0] = "swing-mjx"
         command = [w for w in command if w != "--resume"]  # --resume goes last
     except (OSError, ValueError, KeyError, IndexError, TypeError):
-        command = ["swing-mjx", "optimise", str(out / "config.toml"), "--out", str(out)]
+        command = ["swing-mjx", "optimise", str(out / CONFIG), "--out", str(out)]
     return again(command)
 
 
@@ -242,7 +327,7 @@ def unfinished(out: Path) -> str | None:
     """Why `out` is not a finished run that `report`, `plot`, `page` or `animate` can read, in one
     line with the command that continues it; None for a finished run (or no run directory at all,
     which the reader itself names)."""
-    if not (out / "config.toml").is_file() or any((out / f).is_file() for f in FINISHED):
+    if not (out / CONFIG).is_file() or any((out / f).is_file() for f in FINISHED):
         return None
     if (out / CHECKPOINT).is_file():
         return f"'{out}': not a finished run (a checkpoint, no best.json): continue it with `{resume_command(out)}`"

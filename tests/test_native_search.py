@@ -132,8 +132,14 @@ def test_engine_registry_and_one_line_for_bad_engines(capsys):
     assert set(engines.ENGINES) == {"mjx", "native"}
     with pytest.raises(config.ConfigError, match="optimiser.engine: 'cuda' is not one of mjx, native"):
         engines.get("cuda")
-    sets = sum([["--set", s] for s in TINY], [])
     for cmd in ("optimise", "sweep"):
+        # a sweep refuses the optimiser's budget keys it would not read: only the others
+        tiny = [
+            s
+            for s in TINY
+            if cmd == "optimise" or not s.startswith(("optimiser.population", "optimiser.generations"))
+        ]
+        sets = sum([["--set", s] for s in tiny], [])
         rc = cli.main([cmd, "configs/quick.toml"] + sets + ["--set", 'optimiser.engine="cuda"'])
         err = capsys.readouterr().err.strip().splitlines()
         assert rc == 2 and len(err) == 1 and "optimiser.engine: 'cuda' is not one of mjx, native" in err[0]

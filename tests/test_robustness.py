@@ -320,3 +320,20 @@ def test_time_left_comes_from_generations_that_compiled_nothing(tiny_cli_run):
     est = float(lines[2].split("~")[1].split("s left")[0])
     elapsed = [float(line.split("elapsed")[1].split("s")[0]) for line in lines]
     assert est <= 2 * (elapsed[-1] - elapsed[2]) + 0.5
+
+
+def test_a_result_carries_its_schema_version_and_a_newer_one_is_one_line(tmp_path, capsys):
+    from swing_mjx import rundir
+
+    d = tmp_path / "run"
+    d.mkdir()
+    (d / rundir.CONFIG).write_text(config.to_toml(config.Config()))
+    old = {"status": "impact", "impact": False}  # written before the version: read as it is
+    (d / rundir.SUMMARY).write_text(json.dumps(old))
+    assert rundir.read_result(d / rundir.SUMMARY) == old
+    (d / rundir.SUMMARY).write_text(json.dumps({**old, "schema_version": rundir.SCHEMA_VERSION + 1}))
+    rc, _, err = _cli(capsys, "report", str(d))
+    assert rc == 2 and err.strip().splitlines() == [
+        f"swing-mjx: error: '{d / rundir.SUMMARY}': schema_version {rundir.SCHEMA_VERSION + 1}, written by a newer "
+        f"swing-mjx (this one reads up to {rundir.SCHEMA_VERSION}): update the package to read it"
+    ]

@@ -98,6 +98,24 @@ def test_one_checkpoint_format_and_one_resume_rule():
     assert len((PKG / "search/run.py").read_text().splitlines()) <= 250
 
 
+def test_a_run_directorys_file_names_are_spelled_once():
+    """Every file a run directory holds is named in rundir.py alone (RunDir and its constants)."""
+    import re
+
+    from swing_mjx import rundir
+
+    names = [rundir.CONFIG, rundir.PROVENANCE, rundir.BEST, rundir.SUMMARY, rundir.SWEEP, rundir.HISTORY]
+    names += [rundir.CHECKPOINT, rundir.MODEL, rundir.PAGE, rundir.TRAJECTORY + ".npz"]
+    spelled = {
+        p.relative_to(PKG).as_posix(): n
+        for p in PKG.rglob("*.py")
+        if p.name != "rundir.py"
+        for n in names
+        if re.search(rf"[\"']{re.escape(n)}[\"']", p.read_text())
+    }
+    assert not spelled, spelled
+
+
 def test_the_package_shows_its_layers_as_folders():
     """The model and simulation, the measures, the search, the outputs and the studies each a
     subpackage; at most 12 modules at the top (the app: cli, commands, and what every layer shares)."""

@@ -127,9 +127,9 @@ def from_run(
 ) -> int:
     """The GIF of a finished run directory's swing (its `trajectory.npz`); an existing `out` is
     kept unless `force`."""
-    src = run_dir / "trajectory.npz"
+    src = rundir.RunDir(run_dir).trajectory()
     if not src.is_file():
-        raise AnimateError(f"'{run_dir}': no trajectory.npz (not a finished optimise or simulate run)")
+        raise AnimateError(f"'{run_dir}': no {src.name} (not a finished optimise or simulate run)")
     if every <= 0 or not np.isfinite(every):
         raise AnimateError(f"--every: must be a positive number of seconds (got {every})")
     if exaggeration < 0 or not np.isfinite(exaggeration):

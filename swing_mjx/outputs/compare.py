@@ -17,7 +17,6 @@ Runs are named by their directory's name (their paths where two share one).
 from __future__ import annotations
 
 import csv
-import json
 from pathlib import Path
 
 import matplotlib
@@ -36,16 +35,17 @@ class CompareError(rundir.RunDirError):
 
 
 def _load(run: Path) -> tuple[dict, np.ndarray, np.ndarray]:
-    for name in ("best.json", "summary.json"):
-        if (run / name).is_file():
-            res = json.loads((run / name).read_text())
-            break
-    else:
-        raise CompareError(f"'{run}': no best.json or summary.json (not a finished optimise or simulate run)")
-    if not (run / "trajectory.npz").is_file():
-        raise CompareError(f"'{run}': no trajectory.npz")
+    rd = rundir.RunDir(run)
+    found = rd.result()
+    if found is None:
+        raise CompareError(
+            f"'{run}': no {rundir.BEST} or {rundir.SUMMARY} (not a finished optimise or simulate run)"
+        )
+    res = rundir.read_result(found[1])
+    if not rd.trajectory().is_file():
+        raise CompareError(f"'{run}': no {rd.trajectory().name}")
     rep = res.get("report", res)
-    with np.load(run / "trajectory.npz") as z:
+    with np.load(rd.trajectory()) as z:
         rows = z["samples"][: len(z["skeleton"])]
         skeleton = z["skeleton"]
     return rep, rows, skeleton

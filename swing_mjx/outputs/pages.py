@@ -19,6 +19,7 @@ import html
 import json
 from pathlib import Path
 
+from .. import rundir
 from . import report
 
 _STYLE = """
@@ -72,13 +73,14 @@ def _figures(paths: list[Path]) -> str:
 
 def _files(run_dir: Path) -> list[str]:
     out = []
-    if (run_dir / "config.toml").is_file():
-        out.append("<h2>Config</h2><pre>" + _esc((run_dir / "config.toml").read_text()) + "</pre>")
-    if (run_dir / "provenance.json").is_file():
+    rd = rundir.RunDir(run_dir)
+    if rd.config.is_file():
+        out.append("<h2>Config</h2><pre>" + _esc(rd.config.read_text()) + "</pre>")
+    if rd.provenance.is_file():
         try:
-            prov = json.dumps(json.loads((run_dir / "provenance.json").read_text()), indent=2)
+            prov = json.dumps(json.loads(rd.provenance.read_text()), indent=2)
         except ValueError:
-            prov = (run_dir / "provenance.json").read_text()
+            prov = rd.provenance.read_text()
         out.append("<h2>Provenance</h2><pre>" + _esc(prov) + "</pre>")
     return out
 
@@ -115,7 +117,7 @@ def run_page(run_dir: Path, result: dict, kind: str) -> Path:
     body = [head, checks_table(rep), "<h2>Report</h2><pre>" + _esc(text) + "</pre>"]
     body.append(_figures(sorted(run_dir.glob("*.png"))))
     body += _files(run_dir)
-    path = run_dir / "index.html"
+    path = rundir.RunDir(run_dir).page
     path.write_text(_page(f"swing-mjx {kind}: {run_dir.name}", body))
     return path
 
@@ -142,12 +144,12 @@ def sweep_page(out: Path, rows: list[dict], keys: list[str], figs: list[Path]) -
         "<tr>" + "".join(f"<td>{_esc(_fmt(r.get(c)))}</td>" for c in cols) + "</tr>" for r in rows
     )
     body = [
-        f"<p>{len(rows)} points; every column in <a href='sweep.csv'>sweep.csv</a>, each point's result "
+        f"<p>{len(rows)} points; every column in <a href='{rundir.SWEEP}'>{rundir.SWEEP}</a>, each point's result "
         "and config in points/.</p>",
         f"<table>{head}{body_rows}</table>",
         _figures(figs),
         *_files(out),
     ]
-    path = out / "index.html"
+    path = rundir.RunDir(out).page
     path.write_text(_page(f"swing-mjx sweep: {out.name}", body))
     return path

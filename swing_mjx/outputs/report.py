@@ -208,6 +208,40 @@ def ball_lines(ball: dict) -> list[str]:
     ]
 
 
+def _source_lines(rep: dict) -> list[str]:
+    """Where the speed came from: the velocity split, the shaft's kick, the generators' peaks and
+    their work."""
+    out: list[str] = []
+    split = rep.get("velocity_contribution_mps")
+    if split:
+        out.append(
+            "speed sources      "
+            + "  ".join(f"{k} ({v[0]:.1f}, {v[1]:.1f}, {v[2]:.1f})" for k, v in split.items())
+            + " m/s"
+        )
+    if rep.get("kick_mps") is not None:
+        out.append(
+            f"kick               {rep['kick_mps']:+.2f} m/s: the lead/lag deflection's rate at impact "
+            "(MacKenzie's thesis, its fast golfer's regular shaft: 10.51)"
+        )
+    if "peak_torque_joint_speed_radps" in rep:
+        out.append(
+            "at the peaks       "
+            + "  ".join(
+                f"{k} {rep['peak_torque_time_s'][k]:.3f} s {w:+.2f}"
+                for k, w in rep["peak_torque_joint_speed_radps"].items()
+            )
+            + " rad/s (joint speed; < 0: lengthening)"
+        )
+    if "generator_work_j" in rep:
+        out.append(
+            "generator work     "
+            + "  ".join(f"{k} {w:.0f}" for k, w in rep["generator_work_j"].items())
+            + " J"
+        )
+    return out
+
+
 def format_report(rep: dict) -> str:
     """A short human-readable summary: what happened at the ball, the impact's figures where there
     was one, the search's own swing, the address the geometry implies, where the speed came from,
@@ -222,33 +256,7 @@ def format_report(rep: dict) -> str:
         lines += posture.format_posture(rep["posture"])
     if rep.get("grip_load"):
         lines.append(loads.format_grip(rep["grip_load"]))
-    split = rep.get("velocity_contribution_mps")
-    if split:
-        lines.append(
-            "speed sources      "
-            + "  ".join(f"{k} ({v[0]:.1f}, {v[1]:.1f}, {v[2]:.1f})" for k, v in split.items())
-            + " m/s"
-        )
-    if rep.get("kick_mps") is not None:
-        lines.append(
-            f"kick               {rep['kick_mps']:+.2f} m/s: the lead/lag deflection's rate at impact "
-            "(MacKenzie's thesis, its fast golfer's regular shaft: 10.51)"
-        )
-    if "peak_torque_joint_speed_radps" in rep:
-        lines.append(
-            "at the peaks       "
-            + "  ".join(
-                f"{k} {rep['peak_torque_time_s'][k]:.3f} s {w:+.2f}"
-                for k, w in rep["peak_torque_joint_speed_radps"].items()
-            )
-            + " rad/s (joint speed; < 0: lengthening)"
-        )
-    if "generator_work_j" in rep:
-        lines.append(
-            "generator work     "
-            + "  ".join(f"{k} {w:.0f}" for k, w in rep["generator_work_j"].items())
-            + " J"
-        )
+    lines += _source_lines(rep)
     if rep.get("energy_budget_j"):
         lines.append(energy.format_energy(rep["energy_budget_j"]))
     if rep.get("ball"):

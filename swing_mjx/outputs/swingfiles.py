@@ -10,7 +10,7 @@ import jax.numpy as jnp
 import mujoco
 import numpy as np
 
-from .. import config
+from .. import config, rundir
 from ..measures import loads
 from ..physics import outcomes, simulate
 from ..physics.ball import flight, impact
@@ -45,7 +45,7 @@ def write_swing(
     pts = skeleton_points(built, qpos[:n])
     grip = loads.grip_series(built, rows[:n], qpos[:n], qvel[:n], prob.cfg.passive)
     np.savez_compressed(
-        out / f"{name}trajectory.npz",
+        rundir.RunDir(out).trajectory("npz", name),
         columns=np.array(simulate.COLUMNS),
         units=np.array(simulate.UNITS),
         samples=rows,
@@ -56,9 +56,10 @@ def write_swing(
         ball=built.ball,
         impact_time_s=np.nan if t_imp is None else t_imp,
     )
-    export.trajectory_csv(out / f"{name}trajectory.csv", rows)
-    export.motion_file(out / f"{name}trajectory.mot", rows[:, 0], qpos)
-    (out / "model.xml").write_text(export.model_xml(prob.cfg))
+    rd = rundir.RunDir(out)
+    export.trajectory_csv(rd.trajectory("csv", name), rows)
+    export.motion_file(rd.trajectory("mot", name), rows[:, 0], qpos)
+    rd.model.write_text(export.model_xml(prob.cfg))
     return draw_swing(out, rows, pts, built.ball, rep, name, prob.cfg.ball, grip)
 
 

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ... import config, distributed, runtime
+from ... import config, distributed, rundir, runtime
 from ...outputs import analysis
 from ...physics import model
 from ...search import problem
@@ -169,7 +169,7 @@ def run_sweep(
         names = files.write_results(cfg, rows, keys, _flex_fixed(cfg, cfgs, results))
         log(
             f"results in {files.root}/: {', '.join(names)}, points/ (a result and a config per point), "
-            "config.toml"
+            f"{rundir.CONFIG}"
         )
     return 0
 

@@ -43,7 +43,7 @@ class SweepDir:
     def check_resumable(self, cfg: config.Config) -> None:
         """`--resume`: the directory's saved sweep is this (prepared) one, but for the keys a resumed
         run may change."""
-        saved = self.root / "config.toml"
+        saved = rundir.RunDir(self.root).config
         if saved.is_file():
             differ = checkpoints.resume_differences(config.load(saved), cfg)
             if differ:
@@ -56,7 +56,7 @@ class SweepDir:
         if resume:
             self.check_resumable(cfg)
         rundir.record(self.root, cfg, argv)
-        (self.root / "config.toml").write_text(config.to_toml(cfg))
+        rundir.RunDir(self.root).config.write_text(config.to_toml(cfg))
 
     def finished(self, index: int, label: str) -> dict | None:
         """Point `index`'s saved result, where it is on disk and is this point's (`label`)."""
@@ -79,10 +79,10 @@ class SweepDir:
     def write_results(self, cfg: config.Config, rows: list[dict], keys: list[str], fixed=None) -> list[str]:
         """`sweep.csv`, the figures over the grid's axes, the flex sweep's fixed-swing table and
         figures (`fixed`: its rows and curves, flexes.py) and `index.html`; the names written."""
-        table.write_csv(self.root / "sweep.csv", rows)
+        table.write_csv(rundir.RunDir(self.root).sweep, rows)
         axes, sets = points.axes_and_sets(cfg.sweep)
         figs = table.figures(rows, axes, sets, self.root)
         if fixed is not None:
             figs += flexes.write(self.root, *fixed)
         pages.sweep_page(self.root, rows, keys, figs)
-        return ["sweep.csv", *(p.name for p in figs), "index.html"]
+        return [rundir.SWEEP, *(p.name for p in figs), rundir.PAGE]
