@@ -143,6 +143,9 @@ class Muscles:
     # the eccentric branch's shape below eccentric_max: the van Soest & Bobbert-like hyperbola, or
     # eq. 3 as printed (singular at -omega_max/Gamma) clipped at eccentric_max (muscles.py)
     eccentric_form: str = _f("hyperbola", "hyperbola/printed", _one_of("hyperbola", "printed"))
+    # eq. 2 after switch-off: "mixed" (tau_deact in its second term only: a generator off within
+    # 14 ms still rises to 0.25 Tm) or "decay" (the level reached decays with tau_deact; muscles.py)
+    deactivation: str = _f("mixed", "mixed/decay", _one_of("mixed", "decay"))
     # every generator's tau_act multiplied (Table 1's 0.020 s at 1): the rate of torque development
     # that the sequel varied to make golfers of different speeds (configs/sequel.toml)
     tau_act_scale: float = _f(1.0, "x tau_act", _pos)

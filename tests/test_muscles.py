@@ -26,6 +26,29 @@ def test_activation_and_deactivation():
     assert np.all(a >= 0) and np.all(a <= 1)
 
 
+def test_the_mixed_form_rises_after_a_short_switch_on_and_the_decay_form_does_not():
+    """Eq. 2 with tau_deact in its second term only: a generator of zero duration still gives
+    Tm (exp(-t/tau_deact) - exp(-t/tau_act)), 0.25 at t = 2 tau_act ln 2 (Table 1's constants);
+    the decay form gives nothing, is continuous at switch-off and falls after it, and with
+    tau_deact = tau_act it is eq. 2 as printed."""
+    t = np.linspace(0.0, 0.3, 3001)
+    mixed = muscles.activation(t, 0.0, 0.0, TA, TD, xp=np)
+    assert mixed.max() == pytest.approx(0.25, abs=1e-4) and t[np.argmax(mixed)] == pytest.approx(
+        2 * TA * np.log(2), abs=1e-4
+    )
+    assert np.all(muscles.activation(t, 0.0, 0.0, TA, TD, decay=1.0, xp=np) == 0.0)
+    d = 0.005  # on for 5 ms: the mixed form climbs after it, the decay form falls from its level
+    mix = muscles.activation(t, 0.0, d, TA, TD, xp=np)
+    dec = muscles.activation(t, 0.0, d, TA, TD, decay=1.0, xp=np)
+    after = t > d
+    assert mix[after].max() > mix[t <= d].max() + 0.05  # 0.32 against 0.22
+    level = 1 - np.exp(-d / TA)
+    assert dec[after][0] == pytest.approx(level, rel=1e-2) and np.all(np.diff(dec[after]) <= 0)
+    assert np.allclose(dec[t <= d], mix[t <= d])  # the same while on
+    printed = (1 - np.exp(-t / TA)) - (1 - np.exp(-np.maximum(t - 0.1, 0) / TA))  # eq. 2 as printed
+    assert np.allclose(muscles.activation(t, 0.0, 0.1, TA, TA, decay=1.0, xp=np), printed, atol=1e-12)
+
+
 def test_force_velocity():
     wm, g, e = 30.0, 3.0, 1.5
 

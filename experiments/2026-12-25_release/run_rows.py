@@ -34,6 +34,8 @@ ROWS = {
     "no_eccentric": ["muscles.eccentric_max=1.0"],
     # the paper's search: the GA at the same budget (64 x 800), then the same polish
     "ga": ['optimiser.strategy="ga"'],
+    # eq. 2 in its decay form: the level reached at switch-off decays with tau_deact (muscles.py)
+    "decay": ['muscles.deactivation="decay"'],
     # eq. 2 as printed: the deactivation with tau_act in both terms (tau_deact = tau_act = 20 ms)
     "eq2_printed": [f"muscles.{m}.tau_deact=0.02" for m in ("torso", "shoulder", "arm", "wrist")],
 }

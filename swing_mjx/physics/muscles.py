@@ -3,9 +3,18 @@
 Activation (eq. 1) and deactivation (eq. 2, with the deactivation constant in the second term):
 
     T = Tm (1 - exp(-t/tau_act))                                  while on,
-    T = Tm [(1 - exp(-t/tau_act)) - (1 - exp(-t'/tau_deact))]     after switch-off,
+    T = Tm [(1 - exp(-t/tau_act)) - (1 - exp(-t'/tau_deact))]     after switch-off ("mixed"),
 
-`t` since onset, `t'` since switch-off. Force-velocity (eq. 3) for shortening (`omega >= 0`, the
+`t` since onset, `t'` since switch-off. Eq. 2 as printed has tau_act in both terms, and then it is
+the level reached at switch-off decaying: `Tm (1 - exp(-d/tau_act)) exp(-t'/tau_act)`, `d` the
+duration. With tau_deact in the second term only ("mixed", `muscles.deactivation = "mixed"`) a
+generator switched off sooner than `tau_act ln(tau_deact/tau_act)` (14 ms at Table 1's constants)
+keeps rising after it is off: one of zero duration gives `Tm (exp(-t/tau_deact) - exp(-t/tau_act))`,
+0.25 Tm 28 ms after its onset. `"decay"` is the printed equation's own form with tau_deact:
+
+    T = Tm (1 - exp(-d/tau_act)) exp(-t'/tau_deact)               after switch-off ("decay"),
+
+continuous at switch-off, falling after it, and zero for a generator of zero duration. Force-velocity (eq. 3) for shortening (`omega >= 0`, the
 joint moving in the downswing direction):
 
     T_new = T (omega_max - omega) / (omega_max + Gamma omega),   clipped at 0 beyond omega_max.
@@ -48,6 +57,7 @@ class MuscleParams:
     gamma: jax.Array
     eccentric_max: jax.Array
     eccentric_printed: jax.Array  # 1.0: eq. 3 as printed below omega = 0; 0.0: the hyperbola
+    decay: jax.Array  # 1.0: after switch-off the level reached decays; 0.0: eq. 2's "mixed" form
 
     @staticmethod
     def from_config(mus: config.Muscles) -> MuscleParams:
@@ -62,14 +72,18 @@ class MuscleParams:
             gamma=col("gamma"),
             eccentric_max=jnp.asarray(mus.eccentric_max, dtype=float),
             eccentric_printed=jnp.asarray(float(mus.eccentric_form == "printed")),
+            decay=jnp.asarray(float(mus.deactivation == "decay")),
         )
 
 
-def activation(time, onset, duration, tau_act, tau_deact, xp=jnp):
-    """Eqs. 1-2 as a fraction of Tm; zero before onset."""
+def activation(time, onset, duration, tau_act, tau_deact, decay=0.0, xp=jnp):
+    """Eqs. 1-2 as a fraction of Tm, in the "mixed" form or, `decay` 1, the "decay" form (module
+    docstring); zero before onset. The two agree while the generator is on."""
     ton = xp.maximum(time - onset, 0.0)
     toff = xp.maximum(time - onset - duration, 0.0)
-    a = (1.0 - xp.exp(-ton / tau_act)) - (1.0 - xp.exp(-toff / tau_deact))
+    mixed = (1.0 - xp.exp(-ton / tau_act)) - (1.0 - xp.exp(-toff / tau_deact))
+    level = 1.0 - xp.exp(-xp.minimum(ton, duration) / tau_act)  # reached at switch-off (or now)
+    a = xp.where(decay > 0.5, level * xp.exp(-toff / tau_deact), mixed)
     return xp.where(time >= onset, xp.maximum(a, 0.0), 0.0)
 
 
@@ -88,7 +102,7 @@ def force_velocity(omega, omega_max, gamma, eccentric_max, printed=0.0, xp=jnp):
 
 def torque(t, omega, onset, duration, params: MuscleParams, tm_scale=1.0, omega_scale=1.0, xp=jnp):
     """Torques (N m) of the four generators at time `t` given joint speeds `omega` (rad/s)."""
-    a = activation(t, onset, duration, params.tau_act, params.tau_deact, xp)
+    a = activation(t, onset, duration, params.tau_act, params.tau_deact, params.decay, xp)
     fv = force_velocity(
         omega,
         params.omega_max * omega_scale,
