@@ -2,7 +2,7 @@
 
 A sweep whose only axis is `shaft.flex` (`sweep.flexes`, the default sweep) also simulates the R
 shaft's optimum (else the config's timing) with every flexible shaft: the shaft's own effect on one
-swing, with the golfer's timing held. The shafts are traced `Params`, so that is a single `vmap`.
+swing, with the golfer's timing held, each on MuJoCo's C engine at the search's step.
 Its rows are in the old sweep's columns (`COLS`): the optimised flexes, then the fixed swing.
 """
 
@@ -12,13 +12,12 @@ import csv
 import dataclasses
 from pathlib import Path
 
-import jax
 import jax.numpy as jnp
 import numpy as np
 
 from ... import config
-from ...outputs import plots, report
-from ...physics import shaft, simulate
+from ...outputs import analysis, plots
+from ...physics import controls, model, shaft, simulate
 from ...search import problem
 
 
@@ -81,27 +80,16 @@ def row(flex, cpm, fcpm, stiffness, kind, fit, rep) -> list:
 
 
 def fixed_swing(prob: problem.Problem, params: dict, x_fixed: np.ndarray) -> tuple[list, dict]:
-    """One swing with every flexible shaft: a single vmap over the stacked shaft parameters."""
-    flexes = list(params)
-    stacked = jax.tree_util.tree_map(lambda *a: jnp.stack(a), *[params[f][0] for f in flexes])
-    timing, _ = problem.member(
-        prob, jnp.asarray(x_fixed), prob.default_params
-    )  # the speed genes: timing only
-    batch = jax.jit(jax.vmap(simulate.summary, in_axes=(None, None, 0, None)), static_argnums=0)
-    summ = batch(prob.setup, timing, stacked, prob.ref)
+    """One swing with every flexible shaft, each on MuJoCo's C engine at the search's step: a
+    trajectory a flex, nothing to compile (as one MJX batch it compiled the swing twice, about
+    two thirds of a quick sweep's time)."""
+    genes = controls.unravel(prob.objective.controls, np.asarray(x_fixed, float))
     rows, curves = [], {}
-    for i, f in enumerate(flexes):
-        _, cpm, fcpm = params[f]
-        ball = np.asarray(simulate.ball_of(prob.setup, params[f][0]))
-        rep = report.swing_report(
-            jax.tree_util.tree_map(lambda a, i=i: a[i], summ),
-            ball=ball,
-            miss_tolerance=prob.cfg.penalty.miss_tolerance,
-        )
-        rows.append(row(f, cpm, fcpm, np.asarray(params[f][0].stiffness), "fixed", np.nan, rep))
-        t_i, p_i = problem.member(prob, jnp.asarray(x_fixed), params[f][0])
-        tr, _, _ = problem.trajectory_jit(prob.setup, t_i, p_i)
-        curves[f] = (np.asarray(tr), rep["impact_time_s"])
+    for f, (p, cpm, fcpm) in params.items():
+        c = config.merge(prob.cfg, {"shaft": {"flex": f}})
+        rep, _, (tr, _, _) = analysis.native_swing(prob, genes, c, model.build(c))
+        rows.append(row(f, cpm, fcpm, np.asarray(p.stiffness), "fixed", np.nan, rep))
+        curves[f] = (tr, rep["impact_time_s"])
     return rows, curves
 
 

@@ -166,7 +166,8 @@ def run_sweep(
     keys = list(dict.fromkeys(k for p in plist for k in p))
     print(table.format_table(rows, keys), flush=True)  # the results on stdout, progress on stderr
     if files is not None:
-        names = files.write_results(cfg, rows, keys, _flex_fixed(cfg, cfgs, results))
+        fixed = _flex_fixed(cfg, cfgs, results, log)
+        names = files.write_results(cfg, rows, keys, fixed)
         log(
             f"results in {files.root}/: {', '.join(names)}, points/ (a result and a config per point), "
             f"{rundir.CONFIG}"
@@ -174,7 +175,7 @@ def run_sweep(
     return 0
 
 
-def _flex_fixed(cfg: config.Config, cfgs, results) -> tuple[list, dict] | None:
+def _flex_fixed(cfg: config.Config, cfgs, results, log: Callable[[str], None]) -> tuple[list, dict] | None:
     """A flex sweep's fixed swing (flexes.py) beside each flex's optimum: its rows and curves; None
     for any other sweep, or one with no flexible shaft."""
     axes, sets = points.axes_and_sets(cfg.sweep)
@@ -193,5 +194,6 @@ def _flex_fixed(cfg: config.Config, cfgs, results) -> tuple[list, dict] | None:
         opt_rows.append(flexes.row(c.shaft.flex, cpm, fcpm, k, "optimised", r["fitness"], r["report"]))
     r_opt = next((results[i] for i in flexible if cfgs[i].shaft.flex == "R"), None)
     x = np.asarray(list(r_opt["variables"].values())) if r_opt is not None else analysis.config_member(prob)
+    log(f"the R shaft's optimum swung with each of {len(params)} flexible shafts (C engine) ...")
     fixed_rows, curves = flexes.fixed_swing(prob, params, x)
     return opt_rows + fixed_rows, curves
