@@ -50,6 +50,7 @@ def test_bench_quick_json():
     assert set(res["ratio_by_population"]) == {"64", "256", "1024"}
     assert all(len(r["seconds_each"]) == res["repeats"] for r in res["mjx"] + res["native"])
     assert {r["population"] for r in res["mjx"]} == {64, 256, 1024}
+    assert res["engine_choice"]["population"] == 64  # the default config's own
 
 
 def test_population_rollout_stops_after_every_members_impact(built, cfg, timing):
@@ -105,3 +106,18 @@ def test_bench_gives_no_ratio_where_the_spread_is_larger_than_the_difference():
     assert bench.ratio(timed(1.0, 0.0, pop=64), timed(4.0, 0.5, pop=256)) is None  # the same per member
     times = bench._times(lambda: None, 3)
     assert len(times["seconds_each"]) == 3 and times["spread_s"] >= 0
+
+
+def test_bench_says_which_engine_is_faster_at_the_configs_population():
+    from swing_mjx.studies import bench
+
+    res = {"ratio_by_population": {"64": 0.5, "256": None, "1024": 1.4, "4096": 2.0}}
+    c = bench.engine_choice(res, 64)
+    assert c["faster"] == "native" and c["mjx_faster_from_population"] == 1024
+    assert "the C engine, 2.00x MJX's steps/s" in bench._choice_text(
+        c
+    ) and "from P = 1024" in bench._choice_text(c)
+    assert bench.engine_choice(res, 256)["faster"] is None  # within the noise
+    assert bench.engine_choice(res, 4096)["faster"] == "mjx"
+    none = bench.engine_choice({"ratio_by_population": {"64": 0.4}}, 64)
+    assert none["mjx_faster_from_population"] is None and "none of them" in bench._choice_text(none)

@@ -227,6 +227,38 @@ def _horizons(cfg: config.Config, horizons: list[float], log: Callable[[str], No
     return out
 
 
+def engine_choice(res: dict, population: int) -> dict:
+    """Which engine steps `population` members (the config's own) faster on this machine, per
+    generation once compiled, and the smallest measured population at which MJX is faster than the
+    C engine (None: at none measured). `ratio_by_population` is MJX's steps per second over the C
+    engine's; None where the two are within the noise."""
+    ratios = {int(p): r for p, r in res["ratio_by_population"].items()}
+    r = ratios.get(population)
+    faster = None if r is None else ("mjx" if r > 1 else "native")
+    overtakes = min((p for p, x in ratios.items() if x is not None and x > 1), default=None)
+    return {
+        "population": population,
+        "faster": faster,  # None: within the noise, or that population not measured
+        "ratio_mjx_over_native": r,
+        "mjx_faster_from_population": overtakes,
+        "populations_measured": sorted(ratios),
+    }
+
+
+def _choice_text(c: dict) -> str:
+    r = c["ratio_mjx_over_native"]
+    if c["faster"] is None:
+        at = "within the noise" if c["population"] in c["populations_measured"] else "not measured"
+    elif c["faster"] == "native":
+        at = f"the C engine, {1 / r:.2f}x MJX's steps/s"
+    else:
+        at = f"MJX, {r:.2f}x the C engine's steps/s"
+    over = c["mjx_faster_from_population"]
+    later = f"MJX is faster from P = {over}" if over else "MJX is faster at none of them"
+    sizes = ", ".join(map(str, c["populations_measured"]))
+    return f"at the config's population ({c['population']}): {at}; of P = {sizes}, {later} (per generation, once compiled)"
+
+
 def run_bench(
     cfg: config.Config,
     quick: bool = False,
@@ -259,6 +291,7 @@ def run_bench(
         str(a["population"]): ratio(a, b) for a, b in zip(res["mjx"], res["native"])
     }
     res["repeats"] = REPEATS
+    res["engine_choice"] = engine_choice(res, int(cfg.optimiser.population))
     res["horizon_scaling"] = _horizons(cfg, [0.1, 0.4] if quick else [0.1, 0.2, 0.4], log)
     log("compile: cold and warm (persistent cache), fresh processes ...")
     with runtime.heartbeat(log, "the compile's fresh processes"):
@@ -289,6 +322,8 @@ def format_table(res: dict) -> str:
         f"ratio MJX/native at the largest population both ran (medians of {res.get('repeats', 1)} runs): "
         f"{_ratio_text(res['ratio_mjx_over_native'])}"
     )
+    if "engine_choice" in res:
+        lines.append(_choice_text(res["engine_choice"]))
     lines.append(
         f"single-thread C mj_step (no muscle law): {res['native_single_thread_c_step']['steps_per_s']:.0f} steps/s"
     )
