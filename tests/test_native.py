@@ -47,9 +47,9 @@ def test_bench_quick_json():
     res = json.loads(out.stdout)
     ratio = res["ratio_mjx_over_native"]  # None where the medians differ by less than the spread
     assert ratio is None or 0.05 < ratio < 50  # both sides ran the same swings, timed
-    assert set(res["ratio_by_population"]) == {"64", "256", "1024"}
+    assert set(res["ratio_by_population"]) == {"64", "1024"}
     assert all(len(r["seconds_each"]) == res["repeats"] for r in res["mjx"] + res["native"])
-    assert {r["population"] for r in res["mjx"]} == {64, 256, 1024}
+    assert {r["population"] for r in res["mjx"]} == {64, 1024} and res["horizon_scaling"] == []
     assert res["engine_choice"]["population"] == 64  # the default config's own
 
 

@@ -269,10 +269,12 @@ def run_bench(
     native_max: int | None = None,
 ) -> dict:
     """The benchmark of the config (loaded from `path` with `overrides`, which the compile-time
-    subprocesses load again), at the populations `pops` (default 64, 256, 1024 and, without
-    `quick`, 4096); the C engine only up to `native_max` members (an accelerator's populations
-    would take the host's cores minutes each)."""
-    pops = pops or ([64, 256, 1024] if quick else [64, 256, 1024, 4096])
+    subprocesses load again), at the populations `pops` (default 64, 256, 1024 and 4096; `quick`:
+    64 and 1024, and no horizon scaling); the C engine only up to `native_max` members (an
+    accelerator's populations would take the host's cores minutes each)."""
+    # each population is one MJX compile (a minute or more at the default's RK4 step), so the quick
+    # form measures two, and leaves the horizon's scaling (two more) to the full bench
+    pops = pops or ([64, 1024] if quick else [64, 256, 1024, 4096])
     prob = problem.make_problem(cfg)
     res = _header(prob)
     for p in pops:
@@ -292,7 +294,7 @@ def run_bench(
     }
     res["repeats"] = REPEATS
     res["engine_choice"] = engine_choice(res, int(cfg.optimiser.population))
-    res["horizon_scaling"] = _horizons(cfg, [0.1, 0.4] if quick else [0.1, 0.2, 0.4], log)
+    res["horizon_scaling"] = [] if quick else _horizons(cfg, [0.1, 0.2, 0.4], log)
     log("compile: cold and warm (persistent cache), fresh processes ...")
     with runtime.heartbeat(log, "the compile's fresh processes"):
         res["compile"] = compile_times(path, overrides or [], 64)
