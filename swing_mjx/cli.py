@@ -103,7 +103,7 @@ def _bench_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--quick",
         action="store_true",
-        help="populations 64, 256 and 1024 only, and two horizons of the stop-at-impact scaling",
+        help="populations 64 and 1024 only (one MJX compile each), no horizon scaling",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     p.add_argument("--pops", type=_pop_list, help="populations to time, e.g. 1024,4096,65536")

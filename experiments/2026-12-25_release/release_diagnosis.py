@@ -8,9 +8,8 @@ The swing is re-simulated at the report's step on the C engine (shaft_beam.swing
 arm's roll and its speed, the four generators' torques, the lead/lag deflection, the clubhead's
 distance from the lead arm's long axis (the lever the arm's roll turns the head on) and the wrist
 hinge's angle from the target line. Then the numbers the diagnosis rests on: the wrist's speed and
-hinge direction at impact and the head velocity that gives, and at the lag's peak the arm's roll
-acceleration and the head's lever, with the lag a massless shaft would take under them
-(head mass x lever x roll acceleration over the shaft's static tip stiffness). And which joint's
+hinge direction at impact, and at the lag's peak the wrist's angle and the head's lever about the
+lead arm's axis. And which joint's
 acceleration bent the shaft (`lag_sources`): the lead-direction acceleration a rigid club's
 clubhead point would have, split into each joint's column of its Jacobian times that joint's
 acceleration, the velocity products and gravity, each driving the shaft's first mode (a linear
@@ -68,17 +67,11 @@ def table(rows: np.ndarray, geo: dict, t_imp: float, every_ms: float) -> list[st
     return lines
 
 
-def numbers(cfg, rows: np.ndarray, geo: dict, t_imp: float) -> dict:
+def numbers(rows: np.ndarray, geo: dict, t_imp: float) -> dict:
     t = rows[:, COL["t"]]
     ki = int(np.searchsorted(t, t_imp))
     lead = rows[:ki, COL["lead"]]
     kl = int(np.argmin(lead))
-    alpha = np.gradient(rows[:, COL["qd_arm"]], t)
-    k, _, _ = shaft.calibrate(cfg.shaft, cfg.segments)
-    lay = layout(cfg)
-    tip_k = 1.0 / np.sum((lay["tip"] - lay["s_joint"]) ** 2 / k[::2])  # N/m across the shaft
-    win = slice(max(kl - 50, 0), kl + 1)  # the 10 ms before the peak (report step 0.2 ms)
-    estimate = lay["head_mass"] * geo["lever"][win].mean() * alpha[win].mean() / tip_k
     uncock = np.nonzero(rows[:ki, COL["qd_wrist"]] > 0)[0]
     return {
         "impact_time_s": t_imp,
@@ -93,13 +86,11 @@ def numbers(cfg, rows: np.ndarray, geo: dict, t_imp: float) -> dict:
         "lag_peak": {
             "lead_cm": float(100 * lead[kl]),
             "time_s": float(t[kl]),
-            "arm_roll_accel_radps2_10ms_before": float(alpha[win].mean()),
-            "head_lever_m": float(geo["lever"][win].mean()),
+            "head_lever_m": float(geo["lever"][kl]),
             "wrist_angle_deg": float(rows[kl, COL["q_wrist"]]),
-            "massless_shaft_estimate_cm": float(-100 * estimate),
-            "tip_stiffness_n_per_m": float(tip_k),
         },
-        "onsets_s": dict(zip(JOINTS, map(float, cfg.timing.onset))),
+        "wrist_generator_peak_nm": float(rows[:ki, COL["tau_wrist"]].max()),
+        "wrist_generator_peak_time_s": float(t[int(np.argmax(rows[:ki, COL["tau_wrist"]]))]),
     }
 
 
@@ -183,7 +174,7 @@ def main(argv=None) -> int:
     built, rows, qpos, qvel, t_imp = swing(cfg, a.genes)
     geo = geometry_series(built, qpos)
     print("\n".join(table(rows, geo, t_imp, a.every)))
-    res = numbers(cfg, rows, geo, t_imp)
+    res = numbers(rows, geo, t_imp)
     res["lag_sources"] = lag_sources(cfg, built, rows, qpos, qvel, t_imp, a.fit_until)
     print(json.dumps(res, indent=1))
     if a.out:
