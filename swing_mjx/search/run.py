@@ -1,6 +1,6 @@
 """The run loop: a search strategy over a problem's batched evaluation, generation by generation.
 
-`optimise` runs the strategy (strategies.py: the paper's GA by default) on a `problem.Problem`,
+`optimise` runs the strategy (`optimiser.strategy`, strategies.py) on a `problem.Problem`,
 one compiled step a generation, prints one line per generation with the time left, stops on the
 budget, the plateau rule or the strategy's own convergence test, checkpoints every N generations
 (checkpoints.py) and resumes from a checkpoint to the same result as an uninterrupted run (each

@@ -7,8 +7,9 @@ generation:
 * `fast`: this project's pipeline, the config as it is (its `optimiser.engine`, the C engine by
   default; `sim.dt`, the plateau rule);
 * `paper_native`: the paper's GA on MuJoCo's C engine at the settings a user following the paper
-  would run (`PAPER`: the GA, Euler at 0.2 ms, every generation of the default budget of 512 x 100
-  whatever `fast` uses; native_search.py);
+  would run (`PAPER`: the GA, Euler at 0.2 ms, every generation of the default budget,
+  `optimiser.population` x `optimiser.generations` = 64 x 800, whatever `fast` uses;
+  native_search.py);
 * `same_native`: `fast`'s strategy and step on the C engine, so the engine's own share shows
   (where `fast` is on the C engine already, it is `fast`'s own search, run once).
 
@@ -37,7 +38,7 @@ PAPER = {
     "sim": {"dt": 0.0002, "integrator": "euler"},
     "optimiser": {"plateau_generations": 0, "strategy": "ga"},
 }
-PAPER_BUDGET = (config.Optimiser().population, config.Optimiser().generations)  # 512 x 100
+PAPER_BUDGET = (config.Optimiser().population, config.Optimiser().generations)  # the default budget
 
 
 def paper_config(cfg: config.Config, budget: tuple[int, int] = PAPER_BUDGET) -> config.Config:
