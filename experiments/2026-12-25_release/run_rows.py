@@ -28,8 +28,6 @@ ROWS = {
     "paper_onsets": ["optimiser.onset_fixed=[0.0, 0.07, 0.17, 0.16]"],
     # no radial stop at the wrist: nothing holds the top's cock but the club's own dynamics
     "no_stop": ["passive.wrist_stop_stiffness=0.0", "passive.wrist_stop_damping=0.0"],
-    # the radial stop at a cadaver wrist's largest passive stiffness, 0.4 N m/deg (radial flexion)
-    "cadaver_stop": ["passive.wrist_stop_stiffness=22.9", "passive.wrist_stop_damping=0.2"],
     # eq. 3 without an eccentric branch above the isometric torque (1.0 Tm, not 1.5)
     "no_eccentric": ["muscles.eccentric_max=1.0"],
     # the paper's search: the GA at the same budget (64 x 800), then the same polish
