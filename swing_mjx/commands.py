@@ -34,11 +34,8 @@ def simulate_one(cfg: config.Config, out: Path | None, as_json: bool, argv: list
 def _simulate_into(cfg: config.Config, out: Path | None, as_json: bool, argv: list[str] | None) -> None:
     prob = problem.make_problem(cfg)
     rep, traj = analysis.analyse(prob, analysis.config_member(prob), log=_log)
-    print(
-        report.to_json({"schema_version": rundir.SCHEMA_VERSION, **rep})
-        if as_json
-        else report.format_report(rep)
-    )
+    summary = {"schema_version": rundir.SCHEMA_VERSION, **rep}  # what --json prints and summary.json holds
+    print(report.to_json(summary) if as_json else report.format_report(rep))
     if out is not None:
         rd = rundir.RunDir(out)
         rd.config.write_text(config.to_toml(cfg))
@@ -47,7 +44,7 @@ def _simulate_into(cfg: config.Config, out: Path | None, as_json: bool, argv: li
         swingfiles.write_swing(out, prob, traj, rep)
         pages.run_page(out, rep, "simulate")
         # last: a directory without it is not a finished run
-        report.save_json(rd.summary, {"schema_version": rundir.SCHEMA_VERSION, **rep})
+        report.save_json(rd.summary, summary)
         _log(f"wrote {out}/: {rundir.SUMMARY}, {swingfiles.SWING_FILES}, {rundir.PAGE}")
 
 
@@ -244,11 +241,12 @@ def _read_run(run_dir: Path) -> tuple[config.Config, dict, str]:
 def finished_run(cmd: str, run_dir: Path, as_json: bool) -> int:
     """`plot` (redraw the figures from the saved trajectory and history) or `report`."""
     cfg, res, kind = _read_run(run_dir)
+    rd = rundir.RunDir(run_dir)
     if cmd == "report":
         if kind == "sweep":
             from .studies.sweeps import table
 
-            rows = table.read_csv(rundir.RunDir(run_dir).sweep)
+            rows = table.read_csv(rd.sweep)
             if as_json:
                 print(report.to_json({"kind": "sweep", "rows": rows}))
             else:
@@ -265,7 +263,6 @@ def finished_run(cmd: str, run_dir: Path, as_json: bool) -> int:
         return 0
     rep = res["report"] if kind == "optimise" else res
     obj = objectives.get(res.get("objective", "speed"))
-    rd = rundir.RunDir(run_dir)
     try:
         z = np.load(rd.trajectory())
         rows, pts, ball = z["samples"], z["skeleton"], z["ball"]

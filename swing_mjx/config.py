@@ -39,6 +39,7 @@ class Rule:
 
     test: Any
     allows: str
+    choices: bool = False  # it names the allowed values themselves: no unit beside them
 
     def __call__(self, value: Any) -> bool:
         return bool(self.test(value))
@@ -56,7 +57,7 @@ _fraction = Rule(lambda v: 0 < v <= 1, "greater than 0 and at most 1")
 
 
 def _one_of(*options: Any) -> Rule:
-    return Rule(lambda v: v in options, "one of " + ", ".join(str(o) for o in options))
+    return Rule(lambda v: v in options, "one of " + ", ".join(str(o) for o in options), choices=True)
 
 
 def _in(lo: float, hi: float) -> Rule:
@@ -518,8 +519,7 @@ def _coerce(key: str, value: Any, default: Any, of: type | None = None) -> Any:
 def allowed(f: dataclasses.Field) -> str:
     """What a field allows, in words: its rule's range or choices, with its unit."""
     rule, unit = f.metadata["check"], f.metadata["unit"]
-    says = rule.allows if isinstance(rule, Rule) else "a value its check accepts"
-    return says if says.startswith("one of") or unit in ("-", "") else f"{says} (unit: {unit})"
+    return rule.allows if rule.choices or unit in ("-", "") else f"{rule.allows} (unit: {unit})"
 
 
 def _check(cfg: Config) -> Config:

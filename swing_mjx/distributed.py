@@ -283,7 +283,7 @@ def shared(evaluate: Callable) -> Callable:
         lo = min(jax.process_index() * per, len(x))
         block = x[lo : lo + per]
         pad = per - len(block)
-        mine = evaluate(np.concatenate([block, x[: pad or 0]]) if pad else block)
+        mine = evaluate(np.concatenate([block, x[:pad]]) if pad else block)
         gathered = multihost_utils.process_allgather(np.stack([np.asarray(a, float) for a in mine]))
         whole = np.concatenate(list(gathered), axis=1)[:, : len(x)]  # (outputs, P)
         return tuple(whole)

@@ -45,6 +45,11 @@ FINISHED = (BEST, SUMMARY, SWEEP)  # the file a run writes last, by kind
 SCHEMA_VERSION = 1
 
 
+def _file(name: str) -> property:
+    """A run directory's file `name`, as a property of RunDir."""
+    return property(lambda self: self.root / name, doc=f"`{name}` in the run directory")
+
+
 @dataclass(frozen=True)
 class RunDir:
     """The directory `root` of one optimise, validate or simulate run: where each of its files
@@ -52,41 +57,15 @@ class RunDir:
 
     root: Path
 
-    @property
-    def config(self) -> Path:
-        return self.root / CONFIG
-
-    @property
-    def provenance(self) -> Path:
-        return self.root / PROVENANCE
-
-    @property
-    def best(self) -> Path:
-        return self.root / BEST
-
-    @property
-    def summary(self) -> Path:
-        return self.root / SUMMARY
-
-    @property
-    def sweep(self) -> Path:
-        return self.root / SWEEP
-
-    @property
-    def history(self) -> Path:
-        return self.root / HISTORY
-
-    @property
-    def checkpoint(self) -> Path:
-        return self.root / CHECKPOINT
-
-    @property
-    def model(self) -> Path:
-        return self.root / MODEL
-
-    @property
-    def page(self) -> Path:
-        return self.root / PAGE
+    config = _file(CONFIG)
+    provenance = _file(PROVENANCE)
+    best = _file(BEST)
+    summary = _file(SUMMARY)
+    sweep = _file(SWEEP)
+    history = _file(HISTORY)
+    checkpoint = _file(CHECKPOINT)
+    model = _file(MODEL)
+    page = _file(PAGE)
 
     def trajectory(self, ext: str = "npz", prefix: str = "") -> Path:
         return self.root / f"{prefix}{TRAJECTORY}.{ext}"

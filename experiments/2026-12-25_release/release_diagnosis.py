@@ -25,7 +25,7 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
-from shaft_beam import layout, swing
+from shaft_beam import layout, swing, swing_args
 
 from swing_mjx import config
 from swing_mjx.names import JOINTS
@@ -161,9 +161,7 @@ def lag_sources(cfg, built, rows, qpos, qvel, t_imp: float, fit_until: float) ->
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--config", default="configs/paper.toml")
-    ap.add_argument("--set", action="append", default=[], help="KEY=VALUE config override")
-    ap.add_argument("--genes", help="a run's best.json whose variables the swing uses (default: [timing])")
+    swing_args(ap)
     ap.add_argument("--every", type=float, default=10.0, help="ms between the table's rows")
     ap.add_argument(
         "--fit-until", type=float, default=0.2, help="s: the first mode's gain is fitted up to here"

@@ -314,11 +314,16 @@ def summary(series: np.ndarray, t: np.ndarray, t_imp: float) -> dict:
     }
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def swing_args(ap: argparse.ArgumentParser) -> None:
+    """The flags that choose the swing (`swing`): the config, its overrides and the genes."""
     ap.add_argument("--config", default="configs/paper.toml")
     ap.add_argument("--set", action="append", default=[], help="KEY=VALUE config override")
     ap.add_argument("--genes", help="a run's best.json whose variables the swing uses (default: [timing])")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    swing_args(ap)
     ap.add_argument("--links", type=int, default=12, help="links of the chain that stands for the reference")
     ap.add_argument("--substeps", type=int, default=20, help="replay steps per report step")
     ap.add_argument("--out", type=Path, help="write the result as JSON here")
