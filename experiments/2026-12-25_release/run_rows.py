@@ -36,6 +36,21 @@ ROWS = {
     "decay": ['muscles.deactivation="decay"'],
     # eq. 2 as printed: the deactivation with tau_act in both terms (tau_deact = tau_act = 20 ms)
     "eq2_printed": [f"muscles.{m}.tau_deact=0.02" for m in ("torso", "shoulder", "arm", "wrist")],
+    # a driver's top: the lead arm 19.4 deg above horizontal (the default's: 1.0), the reading that
+    # had the paper's path signs with the head falling from the top at the screen's budget (the first
+    # row of experiments/2026-12-22_driver_address/search_lie58_high_top_text_hinge.csv), its
+    # address cocked to a 58 deg lie by that study's confirm.sets_of
+    "high_top": [
+        "geometry.shoulder_axis_tilt_deg=45.54",
+        "geometry.shoulder_axis_azimuth_deg=207.2",
+        "geometry.top_arm_elevation_deg=19.43",
+        "geometry.top_arm_azimuth_deg=110.8",
+        "geometry.wrist_axis_deg=5.929",
+        "geometry.address_q_arm_deg=88.36",
+        "geometry.address_torso_deg=100.9",
+        "geometry.address_wrist_deg=2.575558193182431",
+        "geometry.ball_offset=[0.1593, 0.0, 0.0]",
+    ],
 }
 
 
