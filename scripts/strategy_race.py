@@ -4,7 +4,7 @@ tolerance of the best-known fitness, over seeds; and what the gradient polish ad
 Usage: python scripts/strategy_race.py [CONFIG] [--seeds 5] [--entry ga:512:100 ...]
            [--tol 0.1] [--polish 20] [--best-known F] [--csv docs/strategies.csv]
 
-Each `--entry STRATEGY:POP:GENS` compiles its search once (run.make_steps) and runs it for every
+Each `--entry STRATEGY:POP:GENS` compiles its search once (kernel.build) and runs it for every
 seed with the plateau rule off, so each run goes to its ceiling; the history gives the best
 fitness after each generation and the wall time to it. The best-known optimum is the stored one
 (swing_mjx/studies/best_known.json) where the race's problem and step are its, else the best of all
@@ -30,7 +30,7 @@ with contextlib.redirect_stdout(sys.stderr):
 
     runtime.host_devices()  # one XLA device per core, as `swing-mjx optimise` runs (before jax starts)
     from swing_mjx import config
-    from swing_mjx.search import polish, problem, run
+    from swing_mjx.search import kernel, polish, problem, run
     from swing_mjx.studies import best_known
 
 
@@ -44,15 +44,16 @@ def race(cfg_path: str, sets: list[str], entry: str, seeds: list[int]) -> list[d
     ]
     prob = problem.make_problem(config.load(cfg_path, base))
     t0 = time.time()
-    steps = run.make_steps(prob)
+    steps = kernel.build(prob, engine="mjx")
     rows = []
     for s in seeds:
         cfg = config.load(cfg_path, base + [f"optimiser.seed={s}"])
         p = dataclasses.replace(prob, cfg=cfg)  # the same compiled steps; only the key differs
         t = time.time()
-        res = run.optimise(p, step_fns=steps, log=lambda _s: None)
+        res = run.optimise(p, kern=steps, log=lambda _s: None)
+        steps = steps.warm()
         wall = time.time() - t
-        hist = res["history"]
+        hist = res.history
         # per-generation wall time from the history's elapsed column, the first (compiling) one
         # measured as the median of the others so a cold start does not count against seed 0
         el = hist[:, -1]
@@ -64,15 +65,15 @@ def race(cfg_path: str, sets: list[str], entry: str, seeds: list[int]) -> list[d
                 "strategy": strat,
                 "population": int(pop),
                 "seed": s,
-                "best": res["best_f"],
-                "best_x": res["best_x"],
+                "best": res.best_f,
+                "best_x": res.best_x,
                 "curve": hist[:, 1],
                 "gen_s": dts,
                 "wall_s": wall,
                 "prob": p,
             }
         )
-        print(f"{entry} seed {s}: best {res['best_f']:.3f} in {wall:.0f} s", file=sys.stderr, flush=True)
+        print(f"{entry} seed {s}: best {res.best_f:.3f} in {wall:.0f} s", file=sys.stderr, flush=True)
     print(f"{entry}: compile and {len(seeds)} runs in {time.time() - t0:.0f} s", file=sys.stderr)
     return rows
 

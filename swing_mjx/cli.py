@@ -359,12 +359,12 @@ def _check_search(cfg, args: argparse.Namespace) -> None:
     from . import config, runtime
     from .measures import kinematics, objectives
     from .physics import native
-    from .search import engines, strategies
+    from .search import engines, kernel
 
     cmd = args.cmd
     obj = objectives.get(cfg.optimiser.objective)
-    strategies.get(cfg.optimiser.strategy)
-    engines.check(cfg.optimiser.engine, cmd)
+    kernel.strategy_of(cfg.optimiser)
+    engines.get(cfg.optimiser.engine)
     if cmd in ("optimise", "validate") and obj.uses_golfer:
         kinematics.from_config(cfg.golfer)
     if cmd == "sweep":
@@ -390,7 +390,7 @@ def _checked(args: argparse.Namespace, cfg):
     """The command's config (`cfg`, loaded and checked by `_input_error`) made ready for its search,
     and its run directory claimed (locked) where it has one."""
     from . import config, distributed, rundir
-    from .search import checkpoints
+    from .search import checkpoints, kernel
 
     if args.cmd == "validate":
         cfg = config.merge(cfg, {"optimiser": {"objective": "validate"}})
@@ -404,7 +404,9 @@ def _checked(args: argparse.Namespace, cfg):
         args.resume = _resumable(ckpt, cfg)
         args.force = out.is_dir() and not args.resume
     elif getattr(args, "resume", False) and ckpt.exists():
-        checkpoints.load(ckpt, cfg)  # before any compile: one line if it does not belong here
+        checkpoints.load(
+            ckpt, cfg, kernel.strategy_of(cfg.optimiser)
+        )  # before any compile: one line if it does not belong here
     resume = getattr(args, "resume", False)
     if not distributed.writer():  # only process 0 writes the run directory
         return cfg, None
@@ -414,12 +416,12 @@ def _checked(args: argparse.Namespace, cfg):
 
 
 def _resumable(ckpt: Path, cfg) -> bool:
-    from .search import checkpoints
+    from .search import checkpoints, kernel
 
     if not ckpt.exists():
         return False
     try:
-        checkpoints.load(ckpt, cfg)
+        checkpoints.load(ckpt, cfg, kernel.strategy_of(cfg.optimiser))
         return True
     except checkpoints.CheckpointError as e:
         _log(f"swing-mjx: not resuming: {e}")

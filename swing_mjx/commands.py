@@ -10,8 +10,7 @@ import numpy as np
 from . import config, distributed, rundir, runtime
 from .measures import objectives
 from .outputs import analysis, export, pages, plots, report, swingfiles
-from .search import checkpoints, engines, problem, restarts, run
-from .studies import best_known
+from .search import checkpoints, problem
 
 
 def _log(s: str) -> None:
@@ -48,43 +47,6 @@ def _simulate_into(cfg: config.Config, out: Path | None, as_json: bool, argv: li
         _log(f"wrote {out}/: {rundir.SUMMARY}, {swingfiles.SWING_FILES}, {rundir.PAGE}")
 
 
-def _polish(prob: problem.Problem, best: np.ndarray) -> dict | None:
-    opt = prob.cfg.optimiser
-    if opt.polish_steps <= 0:
-        return None
-    from .search import polish
-
-    steps = int(opt.polish_steps)
-    if opt.polish_method == "adam":
-        _log(f"gradient polish of the search's best ({steps} steps) ...")
-        out = polish.polish(prob, best, steps, opt.polish_lr, log=_log)
-    else:
-        _log(
-            f"polishing the search's best: a local CMA-ES, {opt.polish_members} members x {steps} generations"
-            f" at {opt.polish_sigma:g} of each range, on MuJoCo's C engine ..."
-        )
-        out = polish.local_cmaes(prob, best, log=_log, **polish.config_args(opt))
-    return {"method": opt.polish_method, **out}
-
-
-def _save_optimum(out: Path, prob: problem.Problem, res: dict, result: dict, traj, best: np.ndarray) -> None:
-    """The run's files, its result last: a directory without it is not a finished run."""
-    rd = rundir.RunDir(out)
-    rd.best.unlink(missing_ok=True)  # a resumed run's earlier one, until this one is whole
-    checkpoints.write_history(rd.history, res["history"])
-    _log("writing the trajectory, its exports and figures ...")
-    swingfiles.write_swing(out, prob, traj, result["report"])
-    plots.convergence(res["history"], out, prob.objective.unit)
-    if prob.golfer is not None:
-        plots.golfer_fit(prob.golfer, traj[0], out)
-    pages.run_page(out, result, "optimise")
-    report.save_json(rd.best, result)
-    _log(
-        f"results in {out}/: {rundir.BEST}, {rundir.HISTORY}, {rundir.CHECKPOINT}, convergence.png, "
-        f"{swingfiles.SWING_FILES}, {rundir.PAGE}"
-    )
-
-
 def _again(argv: list[str] | None) -> str:
     """The command line that continues this run."""
     return rundir.again(argv or ["swing-mjx", "optimise"])
@@ -94,80 +56,18 @@ def _continue_line(e: runtime.Interrupted, out: Path | None, argv: list[str] | N
     return f"swing-mjx: stopped by {e.signame} {e.when}, checkpoint in {out}/: continue with `{_again(argv)}`"
 
 
-def _result(
-    prob: problem.Problem, res: dict, best: np.ndarray, fitness: float, rep: dict, polish: dict | None
-) -> dict:
-    """The result file's content (rundir.BEST): the optimum, its report and how the search ended."""
-    opt = prob.cfg.optimiser
-    result = {
-        "schema_version": rundir.SCHEMA_VERSION,
-        "objective": opt.objective,
-        "status": rep["status"],
-        "variables": dict(zip(prob.names, map(float, best))),
-        "fitness": fitness,
-        "ga_fitness": float(res["best_f"]),
-        "generations": int(opt.generations),
-        "generations_run": int(res["history"][-1][0]),
-        "stopped": res["stopped"],
-        "population": int(opt.population),
-        "report": rep,
-    }
-    if hasattr(res["state"], "restarts"):  # restarts.py: how often each of Hansen's tests restarted a search
-        counts = np.asarray(res["state"].restarts).tolist()
-        result["restarts"] = dict(zip(restarts.RESTART_TESTS, map(int, counts)))
-    if opt.timing_jitter_ms > 0:  # jitter.py: `fitness` is the mean over the perturbed swings
-        result["timing_jitter"] = {
-            "ms": float(opt.timing_jitter_ms),
-            "samples": int(opt.timing_jitter_samples),
-            "seed": int(opt.timing_jitter_seed),
-        }
-    if polish is not None:
-        result["polish"] = {k: v for k, v in polish.items() if k != "x"}
-    known = best_known.standing(prob.cfg, fitness)
-    if known is not None:
-        result["best_known"] = known
-    if prob.golfer is not None:
-        names = ("torso", "arm", "club")
-        result["golfer_fit_r2"] = dict(zip(names, map(float, prob.golfer.r2)))
-        result["golfer_cutoff_hz"] = dict(zip(names, map(float, prob.golfer.cutoff_hz)))
-        if np.all(np.isfinite(prob.golfer.noise_deg)):  # chosen by residual analysis
-            result["golfer_noise_deg"] = dict(zip(names, map(float, prob.golfer.noise_deg)))
-    return result
-
-
-def _report_and_write(prob: problem.Problem, res: dict, out: Path | None, as_json: bool) -> None:
-    best, fitness = res["best_x"], float(res["best_f"])
-    polish = _polish(prob, best)
-    if polish is not None and polish["improved"]:
-        best, fitness = polish["x"], polish["fitness"]
-    rep, traj = analysis.analyse(prob, best, fitness, _log)  # the search's fitness of `best`
-    result = _result(prob, res, best, fitness, rep, polish)
-    print(report.to_json(result) if as_json else report.format_result(result), flush=True)
-    if out is not None:
-        _save_optimum(out, prob, res, result, traj, best)
-
-
 def optimise(
     cfg: config.Config, out: Path | None, resume: bool, as_json: bool, argv: list[str] | None = None
 ) -> int:
-    writer = distributed.writer()
-    if out is not None and writer:
-        rundir.RunDir(out).config.write_text(config.to_toml(cfg))
-        rundir.record(out, cfg, argv)
-    _log("building the model ...")
-    prob = problem.make_problem(cfg)
-    steps = engines.make_steps(prob)
+    """`swing-mjx optimise` (and `validate`): pipeline.optimise into the run directory the CLI has
+    claimed, the result printed; exit 75 for a signal, 74 for a failed write, each with the
+    command that goes on."""
+    from . import pipeline
+
     try:
-        res = run.optimise(
-            prob, out, resume, log=_log if writer else lambda s: None, write=writer, step_fns=steps, cold=True
-        )
-        if not writer:  # process 0 reports and writes
-            return 0
-        ckpt = None if out is None else out / checkpoints.CHECKPOINT
-        with runtime.Signals(out is not None, writing=int(res["history"][-1][0]), checkpoint=ckpt):
-            _report_and_write(prob, res, out, as_json)
+        done = pipeline.optimise(cfg, out, resume, log=_log, argv=argv, claimed=True)
     except runtime.Interrupted as e:
-        if writer:
+        if distributed.writer():
             _log(_continue_line(e, out, argv))
         return runtime.EXIT_INTERRUPTED
     except rundir.WriteError as e:
@@ -175,6 +75,8 @@ def optimise(
             f"swing-mjx: error: {e}; the run stopped, what it wrote before is intact: {_resume_hint(out, argv)}"
         )
         return rundir.EXIT_WRITE_FAILED
+    if done is not None:  # process 0 reports and writes
+        print(report.to_json(done.result) if as_json else report.format_result(done.result), flush=True)
     return 0
 
 

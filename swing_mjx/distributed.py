@@ -5,7 +5,7 @@ state. On MJX the population array is sharded over the devices of all processes 
 evaluates its shard; on the C engine every process draws the same population, steps its own block
 of members on its own cores and the fitnesses are gathered with JAX's collectives (`shared`).
 Either way the strategy's `tell` sees the whole population and its result is replicated back to
-every process (run.make_steps). Only process 0 writes the run
+every process (search/kernel.py). Only process 0 writes the run
 directory, checkpoints and reports; a resumed run reads the checkpoint in every process, so the run
 directory must be on a file system every host sees (as on a cluster).
 

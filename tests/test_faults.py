@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from swing_mjx import cli, rundir, runtime
-from swing_mjx.search import checkpoints, run
+from swing_mjx.search import checkpoints, kernel, run
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = [
@@ -121,7 +121,9 @@ def test_a_full_disk_at_a_checkpoint_stops_in_one_line_and_keeps_the_previous_on
     assert cli.main(["optimise", "configs/quick.toml", "--out", str(out), *sets]) == rundir.EXIT_WRITE_FAILED
     lines = [line for line in capsys.readouterr().err.splitlines() if line.startswith("swing-mjx: error:")]
     assert len(lines) == 1 and "No space left on device" in lines[0] and lines[0].endswith("--resume`")
-    state, hist = checkpoints.load(out / checkpoints.CHECKPOINT, _config())
+    state, hist = checkpoints.load(
+        out / checkpoints.CHECKPOINT, _config(), kernel.strategy_of(_config().optimiser)
+    )
     assert int(state.gen) == 2 and len(hist) == 2  # generations 0 and 1: the second checkpoint, whole
     assert not (out / (checkpoints.CHECKPOINT + ".tmp")).exists() and not (out / "best.json").exists()
 

@@ -4,7 +4,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from swing_mjx.search import optimiser as ga
+from swing_mjx.search import ga
 
 
 def params(n, gens, lo=-5.0, hi=5.0):

@@ -7,7 +7,7 @@ from swing_mjx import config
 from swing_mjx.measures import objectives
 from swing_mjx.outputs import analysis
 from swing_mjx.physics import simulate
-from swing_mjx.search import native_search, problem, run
+from swing_mjx.search import kernel, native_search, problem, run
 
 
 @pytest.fixture(scope="module")
@@ -45,11 +45,11 @@ def test_the_c_engine_scores_a_population_as_mjx_does(prob, su, params):
 
 
 def test_the_papers_ga_runs_on_the_c_engine(prob):
-    res = run.optimise(prob, step_fns=native_search.make_steps(prob), log=lambda s: None)
-    hist = res["history"]
+    res = run.optimise(prob, kern=kernel.build(prob, engine="native"), log=lambda s: None)
+    hist = res.history
     assert hist.shape[0] == 3 and np.all(np.diff(hist[:, 1]) >= 0)
-    again = native_search.evaluate(prob, res["best_x"][None])[0][0]
-    assert res["best_f"] == pytest.approx(float(again), abs=1e-4)
+    again = native_search.evaluate(prob, res.best_x[None])[0][0]
+    assert res.best_f == pytest.approx(float(again), abs=1e-4)
 
 
 def test_rk4_rollout_scores_as_the_report_does(prob, params):
@@ -143,9 +143,7 @@ def test_engine_registry_and_one_line_for_bad_engines(capsys):
         rc = cli.main([cmd, "configs/quick.toml"] + sets + ["--set", 'optimiser.engine="cuda"'])
         err = capsys.readouterr().err.strip().splitlines()
         assert rc == 2 and len(err) == 1 and "optimiser.engine: 'cuda' is not one of mjx, native" in err[0]
-    # a sweep's points share one MJX search, whatever engine optimise is set to
-    assert [engines.check(name, "sweep").name for name in engines.ENGINES] == ["mjx", "mjx"]
-    assert engines.check("native", "optimise").name == "native"
+    assert [engines.get(name).traced for name in engines.ENGINES] == [True, False]
 
 
 def test_optimise_on_the_c_engine_gives_the_mjx_search(tiny_cli_run, tmp_path, capsys):

@@ -10,27 +10,27 @@ from conftest import TINY
 
 from swing_mjx import cli, config, rundir, runtime
 from swing_mjx.outputs import report
-from swing_mjx.search import checkpoints, problem, run, stopping
+from swing_mjx.search import checkpoints, kernel, problem, run, stopping
 
 
 @pytest.fixture(scope="module")
 def tiny():
     cfg = config.load("configs/quick.toml", TINY)
     prob = problem.make_problem(cfg)
-    return cfg, prob, run.make_steps(prob)
+    return cfg, prob, kernel.build(prob, engine="mjx").warm()  # shared: compiled by its first user
 
 
 def test_same_seed_same_result_and_resume_equals_uninterrupted(tiny, tmp_path):
     cfg, prob, steps = tiny
-    a = run.optimise(prob, tmp_path / "a", step_fns=steps, log=lambda s: None)
+    a = run.optimise(prob, tmp_path / "a", kern=steps, log=lambda s: None)
     # "kill" a run after generation 2 (its last checkpoint), then resume it: the same seed gives
     # the same result, and the resumed run the uninterrupted one's
-    run.optimise(prob, tmp_path / "c", step_fns=steps, log=lambda s: None, stop_after=2)
-    c = run.optimise(prob, tmp_path / "c", resume=True, step_fns=steps, log=lambda s: None)
-    assert np.array_equal(a["best_x"], c["best_x"]) and a["best_f"] == c["best_f"]
-    assert np.array_equal(np.asarray(a["state"].pop), np.asarray(c["state"].pop))
-    assert np.array_equal(a["history"][:, :6], c["history"][:, :6])
-    best = a["history"][:, 1]
+    run.optimise(prob, tmp_path / "c", kern=steps, log=lambda s: None, stop_after=2)
+    c = run.optimise(prob, tmp_path / "c", resume=True, kern=steps, log=lambda s: None)
+    assert np.array_equal(a.best_x, c.best_x) and a.best_f == c.best_f
+    assert np.array_equal(np.asarray(a.state.pop), np.asarray(c.state.pop))
+    assert np.array_equal(a.history[:, :6], c.history[:, :6])
+    best = a.history[:, 1]
     assert np.all(np.diff(best) >= 0)
 
 
@@ -42,10 +42,14 @@ def test_a_resume_compiles_the_evaluation_once_as_a_fresh_run_does(tiny, tmp_pat
     import jax
 
     cfg, prob, _ = tiny
-    run.optimise(prob, tmp_path / "r", step_fns=run.make_steps(prob), log=lambda s: None, stop_after=2)
+    run.optimise(
+        prob, tmp_path / "r", kern=kernel.build(prob, engine="mjx"), log=lambda s: None, stop_after=2
+    )
     caplog.set_level(logging.WARNING, logger="jax")
     with jax.log_compiles(True):
-        run.optimise(prob, tmp_path / "r", resume=True, step_fns=run.make_steps(prob), log=lambda s: None)
+        run.optimise(
+            prob, tmp_path / "r", resume=True, kern=kernel.build(prob, engine="mjx"), log=lambda s: None
+        )
     compiled = [
         r.getMessage() for r in caplog.records if r.getMessage().startswith("Compiling evaluate_tell")
     ]
@@ -213,9 +217,9 @@ def test_gradient_polish_never_returns_worse(tiny):
     from swing_mjx.search import polish
 
     cfg, prob, steps = tiny
-    a = run.optimise(prob, None, step_fns=steps, log=lambda s: None)
-    res = polish.polish(prob, a["best_x"], 2, 0.001, log=lambda s: None)
-    assert res["fitness"] >= res["ga_fitness"] == pytest.approx(a["best_f"], abs=1e-4)
+    a = run.optimise(prob, None, kern=steps, log=lambda s: None)
+    res = polish.polish(prob, a.best_x, 2, 0.001, log=lambda s: None)
+    assert res["fitness"] >= res["ga_fitness"] == pytest.approx(a.best_f, abs=1e-4)
     assert np.all(res["x"] >= prob.lo) and np.all(res["x"] <= prob.hi)
 
 
@@ -246,7 +250,7 @@ def finished(tiny, tmp_path_factory):
     """A finished tiny run's directory (its checkpoint after the last generation)."""
     cfg, prob, steps = tiny
     out = tmp_path_factory.mktemp("finished")
-    res = run.optimise(prob, out, step_fns=steps, log=lambda s: None)
+    res = run.optimise(prob, out, kern=steps, log=lambda s: None)
     return out / checkpoints.CHECKPOINT, res
 
 
@@ -271,7 +275,7 @@ def test_checkpoint_that_does_not_belong_is_refused(tiny, finished, tmp_path, ch
     cfg, _, _ = tiny
     bad = _damaged(finished[0], tmp_path / "c.npz", **change)
     with pytest.raises(checkpoints.CheckpointError) as e:
-        checkpoints.load(bad, cfg)
+        checkpoints.load(bad, cfg, kernel.strategy_of(cfg.optimiser))
     assert words in str(e.value) and "\n" not in str(e.value)
 
 
@@ -293,13 +297,14 @@ def test_damaged_checkpoint_is_one_line(tiny, finished, tmp_path, damage):
     p = tmp_path / "c.npz"
     p.write_bytes(data)
     with pytest.raises(checkpoints.CheckpointError, match="unreadable|shape|non-finite|config"):
-        checkpoints.load(p, cfg)
+        checkpoints.load(p, cfg, kernel.strategy_of(cfg.optimiser))
 
 
 def test_a_population_of_another_size_names_the_key(tiny, finished):
     cfg, _, _ = tiny
     with pytest.raises(checkpoints.CheckpointError, match="optimiser.population differ"):
-        checkpoints.load(finished[0], config.merge(cfg, {"optimiser": {"population": 16}}))
+        c16 = config.merge(cfg, {"optimiser": {"population": 16}})
+        checkpoints.load(finished[0], c16, kernel.strategy_of(c16.optimiser))
 
 
 def test_resume_extends_a_finished_run(tiny, finished, tmp_path):
@@ -312,14 +317,14 @@ def test_resume_extends_a_finished_run(tiny, finished, tmp_path):
     shutil.copy(finished[0], out / checkpoints.CHECKPOINT)
     longer = problem.make_problem(config.merge(cfg, {"optimiser": {"generations": 6}}), prob.setup)
     lines = []
-    res = run.optimise(longer, out, resume=True, step_fns=steps, log=lines.append)
-    assert [int(g) for g in res["history"][:, 0]] == list(range(7))
-    assert np.array_equal(res["history"][:5, :6], finished[1]["history"][:, :6])
-    assert res["best_f"] >= finished[1]["best_f"]
+    res = run.optimise(longer, out, resume=True, kern=steps, log=lines.append)
+    assert [int(g) for g in res.history[:, 0]] == list(range(7))
+    assert np.array_equal(res.history[:5, :6], finished[1].history[:, :6])
+    assert res.best_f >= finished[1].best_f
     assert sum(line.startswith("gen") for line in lines) == 2
     # and a checkpoint that has run every generation resumes to its own best at once
-    again = run.optimise(longer, out, resume=True, step_fns=steps, log=lines.append)
-    assert again["best_f"] == res["best_f"] and "nothing left to run" in lines[-1]
+    again = run.optimise(longer, out, resume=True, kern=steps, log=lines.append)
+    assert again.best_f == res.best_f and "nothing left to run" in lines[-1]
 
 
 def _cli(args, capsys):
@@ -421,10 +426,10 @@ def test_sigterm_checkpoints_and_resume_gives_the_uninterrupted_best(
     )
     progress = run._progress
 
-    def term_after_one(g, *a):
+    def term_after_one(lp, g, *a):
         if g == 1:
             os.kill(os.getpid(), signal.SIGTERM)
-        return progress(g, *a)
+        return progress(lp, g, *a)
 
     monkeypatch.setattr(run, "_progress", term_after_one)
     assert cli.main(args) == runtime.EXIT_INTERRUPTED == 75
@@ -523,22 +528,22 @@ def test_restarts_run_names_its_stop_and_resumes_to_the_uninterrupted_result(tmp
         "optimiser.generations=6",
     ]
     prob = problem.make_problem(config.load("configs/quick.toml", sets))
-    steps = run.make_steps(prob)
-    full = run.optimise(prob, tmp_path / "a", step_fns=steps, log=lambda s: None)
-    part = run.optimise(prob, tmp_path / "b", step_fns=steps, log=lambda s: None, stop_after=2)
-    assert int(part["history"][-1][0]) == 2
-    resumed = run.optimise(prob, tmp_path / "b", resume=True, step_fns=steps, log=lambda s: None)
-    assert resumed["best_f"] == full["best_f"] and np.array_equal(resumed["best_x"], full["best_x"])
-    assert full["stopped"] == "generations"
+    steps = kernel.build(prob, engine="mjx")
+    full = run.optimise(prob, tmp_path / "a", kern=steps, log=lambda s: None)
+    part = run.optimise(prob, tmp_path / "b", kern=steps, log=lambda s: None, stop_after=2)
+    assert int(part.history[-1][0]) == 2
+    resumed = run.optimise(prob, tmp_path / "b", resume=True, kern=steps, log=lambda s: None)
+    assert resumed.best_f == full.best_f and np.array_equal(resumed.best_x, full.best_x)
+    assert full.stopped == "generations"
     # one group of 8 (TolFun may fire after its 40 look-back generations), every end agreeing
     easy = ["optimiser.cma_tol_fun=1e9", "optimiser.restart_agree_tol=1e9", "optimiser.restart_agree=1"]
     easy += ["optimiser.restart_instances=1", "optimiser.generations=60"]
     agreed = problem.make_problem(config.load("configs/quick.toml", sets + easy), prob.setup)
     lines = []
-    res = run.optimise(agreed, None, step_fns=run.make_steps(agreed), log=lines.append)
-    assert res["stopped"] == "Agreement" and any("test Agreement holds" in line for line in lines)
+    res = run.optimise(agreed, None, kern=kernel.build(agreed, engine="mjx"), log=lines.append)
+    assert res.stopped == "Agreement" and any("test Agreement holds" in line for line in lines)
     # the group's 40th tell (generation 0 is its first) fills TolFun's look-back
-    assert int(res["history"][-1][0]) == 39 and int(np.sum(res["state"].restarts)) == 1
+    assert int(res.history[-1][0]) == 39 and int(np.sum(res.state.restarts)) == 1
 
 
 def test_resume_or_force_without_out_is_refused(capsys):
@@ -565,15 +570,15 @@ def test_a_converged_search_stops_and_its_resume_has_nothing_left(tiny, tmp_path
         config.merge(cfg, {"optimiser": {"plateau_generations": 1, "plateau_tolerance": 1e9}}), prob.setup
     )
     lines = []
-    res = run.optimise(conv, tmp_path / "r", step_fns=steps, log=lines.append)
-    assert [int(g) for g in res["history"][:, 0]] == [0, 1] and cfg.optimiser.generations == 4
+    res = run.optimise(conv, tmp_path / "r", kern=steps, log=lines.append)
+    assert [int(g) for g in res.history[:, 0]] == [0, 1] and cfg.optimiser.generations == 4
     assert "converged" in lines[-1] and "stopping after generation 1 of 4" in lines[-1]
-    again = run.optimise(conv, tmp_path / "r", resume=True, step_fns=steps, log=lines.append)
-    assert again["best_f"] == res["best_f"] and "nothing left to run" in lines[-1]
+    again = run.optimise(conv, tmp_path / "r", resume=True, kern=steps, log=lines.append)
+    assert again.best_f == res.best_f and "nothing left to run" in lines[-1]
     # off again (a resumable key), the same checkpoint runs on to the ceiling
     off = problem.make_problem(cfg, prob.setup)
-    full = run.optimise(off, tmp_path / "r", resume=True, step_fns=steps, log=lines.append)
-    assert [int(g) for g in full["history"][:, 0]] == list(range(5))
+    full = run.optimise(off, tmp_path / "r", resume=True, kern=steps, log=lines.append)
+    assert [int(g) for g in full.history[:, 0]] == list(range(5))
 
 
 @pytest.mark.slow  # three runs with their reports (~1 min on 2 cores; the GA's resume tests stay in the suite): make test-all
@@ -581,14 +586,14 @@ def test_cmaes_run_resumes_to_the_uninterrupted_result(tmp_path):
     """The CMA-ES state (mean, step, covariance, paths) checkpoints and resumes like the GA's."""
     cfg = config.load("configs/quick.toml", TINY + ["optimiser.strategy='cmaes'"])
     prob = problem.make_problem(cfg)
-    steps = run.make_steps(prob)
-    a = run.optimise(prob, tmp_path / "a", step_fns=steps, log=lambda s: None)
-    run.optimise(prob, tmp_path / "c", step_fns=steps, log=lambda s: None, stop_after=2)
-    c = run.optimise(prob, tmp_path / "c", resume=True, step_fns=steps, log=lambda s: None)
-    assert np.array_equal(a["best_x"], c["best_x"]) and a["best_f"] == c["best_f"]
-    assert np.array_equal(np.asarray(a["state"].cov), np.asarray(c["state"].cov))
-    assert float(a["state"].sigma) != cfg.optimiser.cma_sigma0  # the step adapted
-    assert np.all(np.diff(a["history"][:, 1]) >= 0)
+    steps = kernel.build(prob, engine="mjx")
+    a = run.optimise(prob, tmp_path / "a", kern=steps, log=lambda s: None)
+    run.optimise(prob, tmp_path / "c", kern=steps, log=lambda s: None, stop_after=2)
+    c = run.optimise(prob, tmp_path / "c", resume=True, kern=steps, log=lambda s: None)
+    assert np.array_equal(a.best_x, c.best_x) and a.best_f == c.best_f
+    assert np.array_equal(np.asarray(a.state.cov), np.asarray(c.state.cov))
+    assert float(a.state.sigma) != cfg.optimiser.cma_sigma0  # the step adapted
+    assert np.all(np.diff(a.history[:, 1]) >= 0)
 
 
 def test_the_provenance_names_the_cpu_and_its_widest_vector_set(tmp_path):

@@ -5,6 +5,7 @@ own config), the run directory, its resume, and the page in a browser."""
 import csv
 import dataclasses
 import json
+import logging
 import os
 import shutil
 import signal
@@ -18,7 +19,7 @@ from PIL import Image
 
 from swing_mjx import cli, config, runtime
 from swing_mjx.physics import model
-from swing_mjx.search import problem
+from swing_mjx.search import checkpoints, problem
 from swing_mjx.studies.sweeps import points, search, study, sweepdir
 
 # Euler's step: MJX compiles it in seconds, RK4 (the default) in a minute or more (conftest.MJX_STEP)
@@ -26,6 +27,7 @@ TINY = [
     "sim.horizon=0.3",
     "sim.dt=0.0005",
     'sim.integrator="euler"',
+    'optimiser.engine="mjx"',  # the group's points side by side in one compiled evaluation
     "sweep.population=8",
     "optimiser.checkpoint_every=1",
 ]
@@ -123,30 +125,50 @@ def test_traced_keys_share_a_compiled_search_and_structural_keys_do_not():
     assert np.all(kx > kr)
 
 
+class _Compiles(logging.Handler):
+    """The names of the functions JAX compiles while it is attached (jax.log_compiles)."""
+
+    def __init__(self):
+        super().__init__(logging.WARNING)
+        self.names: list[str] = []
+
+    def emit(self, record):
+        if record.getMessage().startswith("Compiling "):
+            self.names.append(record.getMessage().split()[1])
+
+
 @pytest.fixture(scope="module")
 def swept(tmp_path_factory):
-    """A 2 x 2 grid over two traced keys, 8 members x 1 generation, with its log."""
+    """A 2 x 2 grid over two traced keys, 8 members x 1 generation on MJX, with its log and the
+    names of the functions it compiled."""
+    import jax
+
     out = tmp_path_factory.mktemp("sweep") / "run"
     cfg = config.load("configs/quick.toml", TINY + [GRID, "sweep.generations=1"])
     lines: list[str] = []
-    assert study.run_sweep(cfg, out, quick=False, log=lines.append) == 0
-    return out, lines
+    seen = _Compiles()
+    logging.getLogger("jax").addHandler(seen)
+    try:
+        with jax.log_compiles(True):
+            assert study.run_sweep(cfg, out, quick=False, log=lines.append) == 0
+    finally:
+        logging.getLogger("jax").removeHandler(seen)
+    return out, lines, seen.names
 
 
 def test_two_traced_keys_compile_the_search_once(swept):
-    out, lines = swept
-    # on MJX, whatever engine optimise runs on (the default's, the C engine)
+    out, lines, compiled = swept
     assert (
-        "sweep: 4 points in 1 group(s) of traced settings, one compiled search each (4 points), "
-        "on MJX (optimiser.engine 'native' is for optimise)"
+        "sweep: 4 points in 1 group(s) of traced settings, one search each (4 points), "
+        "on optimiser.engine 'mjx'"
     ) in lines
-    assert "compiles: 1 search evaluation(s) compiled for 1 group(s)" in lines
+    assert compiled.count("evaluate_tell") == 1
 
 
 def test_every_point_searched_with_its_own_settings(swept):
     """The search (MJX, the group's model with each point's traced settings) against MuJoCo's C
     engine with each point's own config at the search's step: the same fitness."""
-    out, _ = swept
+    out, *_ = swept
     res = [json.loads((out / "points" / f"{i:03d}.json").read_text()) for i in range(4)]
     assert [r["keys"] for r in res][1] == {"timing.tm_scale": 0.9, "shaft.flex": "X"}
     for r in res:
@@ -157,7 +179,7 @@ def test_every_point_searched_with_its_own_settings(swept):
 
 
 def test_the_table_has_a_row_per_point_and_the_figures_open(swept):
-    out, _ = swept
+    out, *_ = swept
     rows = list(csv.DictReader(open(out / "sweep.csv")))
     assert [(r["timing.tm_scale"], r["shaft.flex"]) for r in rows] == [
         ("0.9", "R"),
@@ -173,7 +195,7 @@ def test_the_table_has_a_row_per_point_and_the_figures_open(swept):
 
 
 def test_a_killed_sweep_resumes_without_redoing_finished_points(swept, tmp_path):
-    out, _ = swept
+    out, *_ = swept
     d = tmp_path / "run"
     shutil.copytree(out, d)
     for i in (2, 3):  # killed after point 1's result
@@ -221,29 +243,28 @@ def test_a_search_killed_between_generations_resumes_to_the_same_best(tmp_path):
     prob = problem.make_problem(cfg)
     cfgs = [points.point_config(cfg, {"timing.tm_scale": s}) for s in (0.9, 1.1)]
     bases = points.stack([points.params_of(c, model.build(c), False) for c in cfgs])
-    labels = ["a", "b"]
-    steps = search.make_step(prob, 2)
-    whole = search.optimise_group(prob, bases, labels, None, lambda s: None, steps)
+    kern = search.group_kernel(prob, bases, ["a", "b"])
+    whole = search.optimise_group(kern, None, lambda s: None)
 
     def killed(s: str) -> None:  # a cluster's notice during generation 0: the run stops after it
-        if s.startswith("  gen   0"):
+        if s.startswith("  gen    0"):
             os.kill(os.getpid(), signal.SIGTERM)
 
     ckpt = tmp_path / "group0.npz"
     with pytest.raises(runtime.Interrupted):
-        search.optimise_group(prob, bases, labels, ckpt, killed, steps)
+        search.optimise_group(kern.warm(), ckpt, killed)
     lines: list[str] = []
-    again = search.optimise_group(prob, bases, labels, ckpt, lines.append, steps)
-    assert lines[0] == "  resuming the group's search at generation 1"
-    assert np.array_equal(again["best_f"], whole["best_f"]) and np.array_equal(
-        again["best_x"], whole["best_x"]
-    )
-    with pytest.raises(search.SweepCheckpointError, match="its points differ"):
-        search.optimise_group(prob, bases, ["a", "c"], ckpt, lines.append, steps)
+    again = search.optimise_group(kern.warm(), ckpt, lines.append)
+    assert lines[0] == f"resuming from {ckpt} at generation 1"
+    for a, w in zip(again, whole):
+        assert a.best_f == w.best_f and np.array_equal(a.best_x, w.best_x)
+    other = search.group_kernel(prob, bases, ["a", "c"])
+    with pytest.raises(checkpoints.GroupCheckpointError, match="its points differ"):
+        search.optimise_group(other, ckpt, lines.append)
 
 
 def test_resume_refuses_another_sweep(swept, capsys):
-    out, _ = swept
+    out, *_ = swept
     rc = cli.main(
         ["sweep", "configs/quick.toml", "--out", str(out), "--resume"] + sum([["--set", s] for s in TINY], [])
     )

@@ -27,13 +27,14 @@ def worker(args: argparse.Namespace) -> None:
     import jax
 
     from swing_mjx import config, distributed
-    from swing_mjx.search import problem, run
+    from swing_mjx.search import kernel, problem
 
     if args.processes > 1:
         distributed.initialize(distributed.Cluster(f"127.0.0.1:{args.port}", args.processes, args.process_id))
     cfg = config.load("configs/paper.toml", [f"optimiser.population={args.population}"])
     prob = problem.make_problem(cfg)
-    first, step = run.make_steps(prob)
+    kern = kernel.build(prob, engine="mjx")
+    first, step = kern.first, kern.step
     key = jax.random.PRNGKey(0)
     state, *_ = first(key, prob.default_params)
     state, f, *_ = step(jax.random.fold_in(key, 1), state, prob.default_params)  # compiles

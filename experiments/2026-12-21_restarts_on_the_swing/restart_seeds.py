@@ -19,7 +19,7 @@ import numpy as np
 
 from swing_mjx import config
 from swing_mjx.outputs import analysis
-from swing_mjx.search import engines, problem, run
+from swing_mjx.search import problem, run
 
 BASE = [
     'optimiser.strategy="restarts"',
@@ -35,19 +35,19 @@ BASE = [
 def one_seed(cfg: config.Config) -> dict:
     t0 = time.time()
     prob = problem.make_problem(cfg)
-    res = run.optimise(prob, step_fns=engines.make_steps(prob), log=lambda s: None, cold=True)
+    res = run.optimise(prob, log=lambda s: None)
     searched = time.time() - t0
-    rep, _ = analysis.analyse(prob, res["best_x"], res["best_f"])
-    state = res["state"]
+    rep, _ = analysis.analyse(prob, res.best_x, res.best_f)
+    state = res.state
     return {
         "seed": int(cfg.optimiser.seed),
-        "search_fitness": round(float(res["best_f"]), 4),
+        "search_fitness": round(float(res.best_f), 4),
         "report_fitness": round(float(rep["fitness"]), 4),
-        "generations_run": int(res["history"][-1][0]),
-        "stopped": res["stopped"],
+        "generations_run": int(res.history[-1][0]),
+        "stopped": res.stopped,
         "search_s": round(searched, 1),
         "restarts": np.asarray(getattr(state, "restarts", [])).tolist(),
-        "genes": dict(zip(prob.names, np.round(np.asarray(res["best_x"], float), 5).tolist())),
+        "genes": dict(zip(prob.names, np.round(np.asarray(res.best_x, float), 5).tolist())),
     }
 
 

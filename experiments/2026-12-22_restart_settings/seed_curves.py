@@ -14,13 +14,14 @@ the budget is `optimiser.generations`; `replay.py` applies the stopping rules to
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import time
 
 import numpy as np
 
 from swing_mjx import config
-from swing_mjx.search import engines, problem, restarts, run
+from swing_mjx.search import kernel, problem, restarts, run
 
 BASE = [
     'optimiser.strategy="restarts"',
@@ -34,9 +35,9 @@ BASE = [
 ]
 
 
-def recorded(step_fns, t0: float, rows: list):
-    """`step_fns` (first, step) that append each generation's row to `rows`."""
-    first, step = step_fns
+def recorded(kern, t0: float, rows: list):
+    """The kernel `kern`, its steps appending each generation's row to `rows`."""
+    first, step = kern.first, kern.step
 
     def note(out):
         st = out[0]
@@ -47,21 +48,21 @@ def recorded(step_fns, t0: float, rows: list):
         )
         return out
 
-    return (lambda key, base: note(first(key, base)), lambda key, st, base: note(step(key, st, base)))
+    return dataclasses.replace(kern, first=lambda *a: note(first(*a)), step=lambda *a: note(step(*a)))
 
 
 def one_seed(cfg: config.Config) -> dict:
     t0 = time.time()
     prob = problem.make_problem(cfg)
     rows: list = []
-    steps = recorded(engines.make_steps(prob), t0, rows)
-    res = run.optimise(prob, step_fns=steps, log=lambda s: None, cold=True)
+    steps = recorded(kernel.build(prob), t0, rows)
+    res = run.optimise(prob, kern=steps, log=lambda s: None)
     return {
         "seed": int(cfg.optimiser.seed),
-        "search_fitness": round(float(res["best_f"]), 4),
+        "search_fitness": round(float(res.best_f), 4),
         "search_s": round(time.time() - t0, 1),
-        "restarts": np.asarray(res["state"].restarts).tolist(),
-        "genes": dict(zip(prob.names, np.round(np.asarray(res["best_x"], float), 5).tolist())),
+        "restarts": np.asarray(res.state.restarts).tolist(),
+        "genes": dict(zip(prob.names, np.round(np.asarray(res.best_x, float), 5).tolist())),
         "curve": rows,
     }
 

@@ -14,6 +14,7 @@ keeps; replay.py and polish_trace.py read either form).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import gzip
 import json
 import time
@@ -22,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from swing_mjx import cli, config
-from swing_mjx.search import engines, problem, run
+from swing_mjx.search import kernel, problem, run
 
 
 def trace(cfg_path: str, seed: int, out: Path, sets: list[str]) -> None:
@@ -33,7 +34,8 @@ def trace(cfg_path: str, seed: int, out: Path, sets: list[str]) -> None:
         print(f"seed {seed}: traced already ({path})", flush=True)
         return
     prob = problem.make_problem(cfg)
-    first, step = engines.make_steps(prob)
+    kern = kernel.build(prob)
+    first, step = kern.first, kern.step
     t0 = time.time()
     fh = path.open("w")
 
@@ -56,24 +58,23 @@ def trace(cfg_path: str, seed: int, out: Path, sets: list[str]) -> None:
         fh.flush()
         return res
 
-    def first_r(key, base):
-        return record(first(key, base))
+    def first_r(*args):
+        return record(first(*args))
 
-    def step_r(key, st, base):
-        return record(step(key, st, base))
+    def step_r(*args):
+        return record(step(*args))
 
     every = max(gens // 10, 1)
     res = run.optimise(
         prob,
-        step_fns=(first_r, step_r),
-        cold=False,
+        kern=dataclasses.replace(kern, first=first_r, step=step_r, cold=False),
         log=lambda s: (
             s.startswith(tuple(f"gen {g:4d}" for g in range(0, gens + 1, every)))
             and print(f"seed {seed}: {s}", flush=True)
         ),
     )
     fh.close()
-    print(f"seed {seed}: best {res['best_f']:.4f} in {time.time() - t0:.0f} s", flush=True)
+    print(f"seed {seed}: best {res.best_f:.4f} in {time.time() - t0:.0f} s", flush=True)
 
 
 def compact(src: Path, dst: Path) -> None:

@@ -89,13 +89,12 @@ def read(path: Path, names: list[str], error: type[Exception] = CheckpointError,
     return arrays, saved
 
 
-def load(path: Path, cfg: config.Config) -> tuple[Any, list[list[float]]]:
+def load(path: Path, cfg: config.Config, strat: strategies.Strategy) -> tuple[Any, list[list[float]]]:
     """The strategy's state and history saved at `path`, verified against the run's config: readable,
     every field present with the population's shape, finite members within the bounds, a finite
     best at least the stored generation's best, at most `optimiser.generations` + 1 generations run, the
     history one row per generation, and the config it was saved under equal to `cfg` except for
-    `RESUMABLE_KEYS`. Raises CheckpointError naming what differs."""
-    strat = strategies.get(cfg.optimiser.strategy)
+    `RESUMABLE_KEYS`. Raises CheckpointError naming what differs. `strat`: the run's strategy."""
     a, saved = read(path, [f.name for f in dataclasses.fields(strat.state_type)])
 
     def bad(why: str) -> CheckpointError:
@@ -135,14 +134,14 @@ def load(path: Path, cfg: config.Config) -> tuple[Any, list[list[float]]]:
     return state, [list(r) for r in hist]
 
 
-def placed(prob: problem.Problem, state):
+def placed(kern, state):
     """A restored state as the search's own steps return one: each field in the dtype the strategy's
     `init` gives it, replicated over the devices the population is sharded on. So a resumed run
     compiles its evaluation once, as a fresh run does, not again on the second generation."""
-    opt = prob.cfg.optimiser
-    fresh = strategies.get(opt.strategy).abstract_state(opt, len(prob.lo))
+    opt = kern.prob.cfg.optimiser
+    fresh = kern.fresh()
     sh = problem.population_sharding(int(opt.population), opt.devices)
-    if sh is None:
+    if sh is None or kern.points is not None:
         return jax.tree.map(lambda value, like: jnp.asarray(value, like.dtype), state, fresh)
     everywhere = jax.sharding.NamedSharding(sh.mesh, jax.sharding.PartitionSpec())
 
@@ -151,6 +150,54 @@ def placed(prob: problem.Problem, state):
         return jax.make_array_from_callback(value.shape, everywhere, lambda index: value[index])
 
     return jax.tree.map(put, state, fresh)
+
+
+class GroupCheckpointError(CheckpointError):
+    """A group's checkpoint that does not belong to this group; the message is one line."""
+
+
+def load_group(path: Path, kern) -> tuple[Any, list[list[list[float]]]]:
+    """The state and each point's history saved at `path` by a group's search, checked against the
+    kernel's config (the one resume rule, `resume_differences`), points and state's shapes."""
+    labels = list(kern.points.labels)
+    names = [f.name for f in dataclasses.fields(kern.strategy.state_type)]
+    a, saved = read(path, [*names, "labels"], GroupCheckpointError, "sweep checkpoint")
+    differ = resume_differences(saved, kern.prob.cfg)
+    if differ or list(a["labels"]) != labels:
+        why = f"{', '.join(differ)} differ" if differ else "its points differ"
+        raise GroupCheckpointError(f"sweep checkpoint '{path}': saved under another sweep ({why})")
+    fresh = kern.fresh()
+    if any(a[k].shape != (len(labels), *getattr(fresh, k).shape) for k in names):
+        raise GroupCheckpointError(f"sweep checkpoint '{path}': its state has other shapes than this group's")
+    hist = a["hist"]  # (generations, points, columns), NaN where a point had stopped
+    if hist.ndim != 3 or hist.shape[1:] != (len(labels), len(HIST_COLS)):
+        raise GroupCheckpointError(
+            f"sweep checkpoint '{path}': its history is not this version's (rerun the group)"
+        )
+    hists = [[list(row) for row in hist[:, r] if not np.isnan(row[0])] for r in range(len(labels))]
+    return kern.strategy.state_type(**{k: jnp.asarray(a[k]) for k in names}), hists
+
+
+def resume(path: Path, kern) -> tuple[Any, list[list[list[float]]]]:
+    """The kernel's state, placed, and each search's history from the checkpoint at `path`."""
+    if kern.points is None:
+        state, hist = load(path, kern.prob.cfg, kern.strategy)
+        return placed(kern, state), [hist]
+    state, hists = load_group(path, kern)
+    return placed(kern, state), hists
+
+
+def save_search(path: Path, kern, state, hists: list[list]) -> None:
+    """The kernel's checkpoint in the one format: a group's with its points' labels and its
+    histories as (generations, points, columns), NaN after a point stopped."""
+    if kern.points is None:
+        save(path, state, hists[0], kern.prob.cfg)
+        return
+    rows = max(len(h) for h in hists)
+    hist = np.full((rows, len(hists), len(HIST_COLS)), np.nan)
+    for r, h in enumerate(hists):
+        hist[: len(h), r] = h
+    save(path, state, hist, kern.prob.cfg, labels=np.asarray(kern.points.labels))
 
 
 def write_history(path: Path, hist: np.ndarray) -> None:

@@ -1,6 +1,6 @@
 """CMA-ES (Hansen 2016, "The CMA Evolution Strategy: A Tutorial", arXiv:1604.00772), in JAX.
 
-Not in MacKenzie & Sprigings (2009), who used a GA (optimiser.py, the default); an alternative
+Not in MacKenzie & Sprigings (2009), who used a GA (ga.py); an alternative
 strategy for the same search (strategies.py). The variables are scaled to the unit box of their
 bounds; members are drawn as `m + sigma B D z` with `z ~ N(0, I)` and clipped to the box (the
 clipped member is the one evaluated and the one the update learns from). With `lambda` the
@@ -9,7 +9,7 @@ default rates (`c_sigma`, `d_sigma`, `c_c`, `c_1`, `c_mu`, its Table 1 with the 
 only) update the mean, the two evolution paths, the covariance and the step size (cumulative
 step-size adaptation, with the `h_sigma` stall). Maximises; a non-finite fitness ranks last.
 
-Explicit state in and out, PRNG key first, like optimiser.py: `init(key, params, pop)`,
+Explicit state in and out, PRNG key first, like ga.py: `init(key, params, pop)`,
 `ask(key, state, params)`, `tell(state, x, f, params)`. The state also keeps the last
 generation (`pop`, `fit`) and the best member seen, as the GA's does, and each generation's best
 and median fitness over the last `history` generations, which the stopping tests read.

@@ -2,7 +2,7 @@
 
 `mjx` is the package's own: one MJX model `vmap`ped over the population, sharded
 over the host's devices, the whole evaluation and the strategy's `tell` in one compiled function
-(run.make_steps). `native` steps the same population on MuJoCo's C engine, every member by one
+(kernel.py). `native` steps the same population on MuJoCo's C engine, every member by one
 `mujoco.rollout` call over all cores (the default), the muscle law in numpy between steps, and scores it with the
 same measures, summary and objective (native_search.py; the fitness agrees with MJX's to about
 0.002 m/s, float64 against float32: tests/test_native_search.py).
@@ -23,31 +23,37 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from .. import config
-from . import native_search, problem, run
+from . import native_search, problem
 
 
 @dataclass(frozen=True)
 class Engine:
     name: str
     describe: str
-    make_steps: Callable[
-        [problem.Problem], tuple[Callable, Callable]
-    ]  # first(key, base), step(key, st, base)
+    traced: bool  # its evaluation runs inside the compiled step (MJX), or on the host between (C)
+    # (prob, points) -> the population's scorer: traced, (x, base) -> (f, pen, gx); on the host,
+    # (x, live) -> (f, pen, gx), `live` the group's mask of points still searching (None: one search)
+    scorer: Callable
+
+
+def _mjx(prob: problem.Problem, points) -> Callable:
+    opt = prob.cfg.optimiser
+    if points is None:
+        return problem.batch_evaluate(prob, int(opt.population), opt.devices)
+    return problem.group_evaluate(prob, len(points), int(opt.population), opt.devices)
+
+
+def _native(prob: problem.Problem, points) -> Callable:
+    if points is None:
+        return lambda x, _live: native_search.evaluate(prob, x)
+    return lambda x, live: native_search.evaluate_points(points.problems, x, live)
 
 
 ENGINES = {
     e.name: e
     for e in (
-        Engine(
-            "mjx",
-            "MJX, vmapped over the population and sharded over the host's devices",
-            run.make_steps,
-        ),
-        Engine(
-            "native",
-            "MuJoCo's C engine, the population by mujoco.rollout on all cores",
-            native_search.make_steps,
-        ),
+        Engine("mjx", "MJX, vmapped over the population and sharded over the host's devices", True, _mjx),
+        Engine("native", "MuJoCo's C engine, the population by mujoco.rollout on all cores", False, _native),
     )
 }
 
@@ -57,15 +63,3 @@ def get(name: str) -> Engine:
     if name not in ENGINES:
         raise config.ConfigError(f"optimiser.engine: '{name}' is not one of {', '.join(ENGINES)}")
     return ENGINES[name]
-
-
-def check(name: str, command: str) -> Engine:
-    """The engine `command` runs on: `get(name)`, except for a sweep, whose points share one MJX
-    search (sweeps/search.py) whatever `optimiser.engine` says, and which says so (study.py)."""
-    e = get(name)
-    return ENGINES["mjx"] if command == "sweep" else e
-
-
-def make_steps(prob: problem.Problem) -> tuple[Callable, Callable]:
-    """The problem's step functions (run.make_steps's pair) on its config's engine."""
-    return get(prob.cfg.optimiser.engine).make_steps(prob)

@@ -1,6 +1,5 @@
-"""The search on MuJoCo's C engine: a population's fitness from `mujoco.rollout`, and a strategy's
-step functions around it, so `run.optimise` can run the paper's GA on the C engine (the baseline
-of `bench --solve`, and a cross-check of the MJX search).
+"""The search on MuJoCo's C engine: a population's fitness from `mujoco.rollout`, the C engine's
+scorer in the search's kernel (kernel.py, engines.py), for one search's population or a group's.
 
 Each step, every member advances by one `mujoco.rollout` call (all cores), the muscle law in numpy
 between steps (native.steps, as native.population_rollout). Sensors on the sensed model
@@ -23,8 +22,9 @@ import jax.numpy as jnp
 import numpy as np
 
 from .. import distributed
+from ..measures import objectives
 from ..physics import controls, native, outcomes, simulate
-from . import jitter, problem, run
+from . import jitter, problem
 
 
 @functools.lru_cache(maxsize=8)
@@ -101,8 +101,13 @@ def evaluate_each(prob: problem.Problem, x: np.ndarray, threads: int | None = No
     return np.asarray(f), np.asarray(pen), np.asarray(gx)
 
 
-def make_steps(prob: problem.Problem, threads: int | None = None) -> tuple[Callable, Callable]:
-    """`first(key, base)` and `step(key, state, base)` as run.make_steps gives them, with the
-    population evaluated on the C engine (the shaft and geometry of the built model: `base` is
-    not read)."""
-    return run.make_steps(prob, evaluate=lambda x: evaluate(prob, x, threads))
+def evaluate_points(
+    problems: tuple[problem.Problem, ...], x: np.ndarray, live: np.ndarray | None = None
+) -> tuple[np.ndarray, ...]:
+    """`evaluate` of a group's populations, x (R, P, n), point r on its own problem's model: (f,
+    pen, gx) each (R, P). A point not `live` is not stepped (its fitness the objective's worst)."""
+    f, pen, gx = (np.full(x.shape[:2], v) for v in (objectives.WORST, np.nan, np.nan))
+    for r, prob in enumerate(problems):
+        if live is None or live[r]:
+            f[r], pen[r], gx[r] = evaluate(prob, x[r])
+    return f, pen, gx

@@ -81,7 +81,7 @@ def evaluate_members(
     prob: Problem, x: jax.Array, base: simulate.Params
 ) -> tuple[jax.Array, jax.Array, jax.Array]:
     """`evaluate` with a Params per member (`base` with the leading P of `x`): the populations of
-    many sweep points flattened into one (sweeps/search.py)."""
+    many sweep points flattened into one (`group_evaluate`)."""
     return jax.vmap(functools.partial(evaluate_one, prob))(x, base)
 
 
@@ -131,6 +131,30 @@ def batch_evaluate(prob: Problem, pop: int, devices: int = 0) -> Callable:
 
     once = lowering.rewrite(scored) if lowered(prob.cfg.sim, simulated, devices) else scored
     return jitter.wrap(prob, once)
+
+
+def group_evaluate(prob: Problem, n_points: int, pop: int, devices: int = 0) -> Callable:
+    """`evaluate` of a group's populations as a function of (x (R, P, n), base (Params with a
+    leading R)): the R x P members flattened into one batch, each with its own point's Params,
+    sharded and lowered as `batch_evaluate`'s population; (f, pen, gx) each (R, P). Callers jit it."""
+    members = n_points * pop
+    copies = jitter.copies(prob)  # each member's simulated swings
+
+    def scored(x, base):
+        s = population_sharding(x.shape[0], devices)
+        if s is not None:
+            x = jax.lax.with_sharding_constraint(x, s)
+        return evaluate_members(prob, x, base)
+
+    lower = lowered(prob.cfg.sim, members * copies, devices)
+    each = jitter.wrap(prob, lowering.rewrite(scored) if lower else scored)
+
+    def group(x, base):
+        flat = x.reshape(members, x.shape[-1])
+        per_member = jax.tree_util.tree_map(lambda a: jnp.repeat(a, pop * copies, axis=0), base)
+        return tuple(a.reshape(n_points, pop) for a in each(flat, per_member))
+
+    return group
 
 
 summary_jit = jax.jit(simulate.summary, static_argnums=0)

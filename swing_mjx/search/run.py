@@ -1,19 +1,21 @@
-"""The run loop: a search strategy over a problem's batched evaluation, generation by generation.
+"""The run loop: a search kernel (kernel.py) over a problem's batched evaluation, generation by
+generation, for one search (`optimise`) or a group side by side (`search`: a sweep's points, the
+geometry readings), the one loop every caller shares.
 
-`optimise` runs the strategy (`optimiser.strategy`, strategies.py) on a `problem.Problem`,
-one compiled step a generation, prints one line per generation with the time left, stops on the
-budget, the plateau rule or the strategy's own convergence test, checkpoints every N generations
-(checkpoints.py) and resumes from a checkpoint to the same result as an uninterrupted run (each
-generation's key is `fold_in(seed, generation)`).
+Each generation is one compiled step; the loop prints a line per generation with the time left,
+stops each search on the budget, the plateau rule or the strategy's own convergence tests
+(stopping.py), checkpoints every N generations (checkpoints.py) and resumes from a checkpoint to
+the same result as an uninterrupted run (each generation's key is `fold_in(seed, generation)`).
+A group ends when every one of its searches has stopped; a stopped one is frozen meanwhile.
 """
 
 from __future__ import annotations
 
-import functools
+import dataclasses
 import sys
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -23,66 +25,34 @@ import numpy as np
 from .. import distributed, runtime
 from ..measures import objectives
 from ..physics import simulate
-from . import checkpoints, optimiser, problem, stopping, strategies
+from . import checkpoints, kernel, problem, stopping
 
 
-def ga_params(prob: problem.Problem) -> optimiser.GAParams:
-    """The paper's GA's parameters for this problem (the geometry search and the bench use the GA)."""
-    return strategies.STRATEGIES["ga"].make_params(prob.cfg.optimiser, prob.lo, prob.hi)
+@dataclass(frozen=True)
+class SearchResult:
+    """One search's end: its best member and fitness, its history (checkpoints.HIST_COLS, a row a
+    generation it ran), the genes' names, its last state and what ended it ("generations",
+    "plateau" or the name of the strategy's test)."""
+
+    best_x: np.ndarray
+    best_f: float
+    history: np.ndarray
+    names: tuple[str, ...]
+    state: Any
+    stopped: str
+
+    @property
+    def generations_run(self) -> int:
+        return int(self.history[-1][0])
 
 
-def make_steps(prob: problem.Problem, evaluate: Callable | None = None) -> tuple[Callable, Callable]:
-    """The strategy's (`optimiser.strategy`) first evaluation and its generation step:
-    `first(key, base)`, `step(key, state, base)`. On MJX (`evaluate` None) both end in the same
-    jit-compiled evaluate-and-tell (the simulation compiles once); a host `evaluate(x) -> (fitness,
-    penalty, Gx)` (native_search.py: the C engine) is called between the jitted strategy's steps
-    instead, and `base` is not read. Drawing the first population and asking for the next are
-    small functions of their own."""
-    opt = prob.cfg.optimiser
-    pop = int(opt.population)
-    strat = strategies.get(opt.strategy)
-    gp = strat.make_params(opt, prob.lo, prob.hi)
-    sh = problem.population_sharding(pop, opt.devices)
-    # results replicated to every device: every process (distributed.py) holds the whole GA state
-    rep = None if sh is None else jax.sharding.NamedSharding(sh.mesh, jax.sharding.PartitionSpec())
-
-    if evaluate is None:
-        scored = problem.batch_evaluate(prob, pop, opt.devices)
-
-        @functools.partial(jax.jit, out_shardings=rep)
-        def evaluate_tell(st, x, base):
-            f, pen, gx = scored(x, base)
-            return strat.tell(st, x, f, gp), f, pen, gx
-
-    else:
-        tell = jax.jit(lambda st, x, f: strat.tell(st, x, f, gp), out_shardings=rep)
-
-        def evaluate_tell(st, x, _base):
-            f, pen, gx = evaluate(np.asarray(x))
-            # numpy, not a device array: in a run over several processes it is the same on every
-            # process, a replicated input of the global `tell`
-            return tell(st, x, np.asarray(f, x.dtype)), f, pen, gx
-
-    init = jax.jit(lambda key: strat.init(key, gp, pop), out_shardings=rep)
-    ask = jax.jit(lambda key, st: strat.ask(key, st, gp), out_shardings=rep)
-
-    def first(key, base):
-        st = init(key)
-        return evaluate_tell(st, st.pop, base)
-
-    def step(key, st, base):
-        return evaluate_tell(st, ask(key, st), base)
-
-    return first, step
-
-
-def _history_row(g: int, state, f, pen, gx, elapsed: float) -> list[float]:
+def _history_row(g: int, best_f, f, pen, gx, elapsed: float) -> list[float]:
     f = np.asarray(f)
     ok = f > objectives.WORST / 2
     i = int(np.argmax(f))
     return [
         g,
-        float(state.best_f),
+        float(best_f),
         float(f[ok].mean()) if ok.any() else np.nan,
         float(f[ok].min()) if ok.any() else np.nan,
         float(np.asarray(pen)[i]),
@@ -93,96 +63,174 @@ def _history_row(g: int, state, f, pen, gx, elapsed: float) -> list[float]:
 
 @dataclass
 class _Loop:
-    """What every generation of one `optimise` call shares."""
+    """What every generation of one call shares: the kernel, the budget, each search's history
+    and what stopped it (None: still searching)."""
 
-    prob: problem.Problem
+    kern: kernel.Kernel
     gens: int
     g0: int
     key: jax.Array
     base: simulate.Params
-    first: Callable
-    step: Callable
-    cold: bool  # the functions compile in this call
     t0: float
     log: Callable[[str], None]
-    hist: list
-    timed: list  # durations of generations that compiled nothing (for time left)
+    hists: list[list]
+    done: list[str | None]
+    timed: list = field(default_factory=list)  # durations of generations that compiled nothing
+
+    def live(self) -> np.ndarray | None:
+        """The group's mask of searches still going (None: one search)."""
+        return None if self.kern.points is None else np.array([d is None for d in self.done])
 
 
-def _start(prob: problem.Problem, ckpt: Path | None, log: Callable[[str], None], test: Callable) -> tuple:
-    """The state, history and first generation to run: afresh, or from the checkpoint `ckpt`
-    (past the last generation where it has run them all or has converged by `test`,
-    `stop_test`'s)."""
+def _start(kern: kernel.Kernel, ckpt: Path | None, log: Callable[[str], None]) -> tuple:
+    """The state, the histories, what stopped each search and the first generation to run:
+    afresh, or from the checkpoint `ckpt` (past the last generation where every search has run
+    them all or has converged)."""
+    n = 1 if kern.points is None else len(kern.points)
     if ckpt is None or not ckpt.exists():
-        return None, [], 0
-    opt = prob.cfg.optimiser
-    gens = int(opt.generations)
-    state, hist = checkpoints.load(ckpt, prob.cfg)
-    state = checkpoints.placed(prob, state)
-    log(f"resuming from {ckpt} at generation {int(state.gen)}")
-    g0 = int(state.gen)
+        return None, [[] for _ in range(n)], [None] * n, 0
+    gens = int(kern.prob.cfg.optimiser.generations)
+    state, hists = checkpoints.resume(ckpt, kern)
+    log(f"resuming from {ckpt} at generation {max(len(h) for h in hists)}")
+    g0 = max(len(h) for h in hists)
+    done = stopping.stopped_by(kern, state, hists)
     if g0 > gens:
         log(f"the checkpoint has run all {gens} generations: nothing left to run")
-    elif (name := stopping.stopped_by(prob, test, state, hist)) is not None:
-        log(stopping.stop_line(name, g0 - 1, gens, hist, opt) + ": nothing left to run")
+    elif all(d is not None for d in done):
+        log(_stop_line(kern, 0, done[0], g0 - 1, gens, hists[0]) + ": nothing left to run")
         g0 = gens + 1
-    return state, hist, g0
+    return state, hists, done, g0
+
+
+def _stop_line(kern: kernel.Kernel, i: int, name: str, g: int, gens: int, hist: list) -> str:
+    line = stopping.stop_line(name, g, gens, hist, kern.prob.cfg.optimiser)
+    return line if kern.points is None else f"  point {kern.points.labels[i]}: {line}"
 
 
 def _generation(lp: _Loop, g: int, state):
-    """One generation: evaluate and tell (the first compiles), its history row and progress line."""
-    key = jax.random.fold_in(lp.key, g)
-    if g == lp.g0 and lp.cold:
+    """One generation: evaluate and tell (the first compiles), the history rows of the searches
+    still going and the progress line."""
+    key, cold = jax.random.fold_in(lp.key, g), lp.kern.cold
+    live = lp.live()
+    if g == lp.g0 and cold:
         lp.log(f"gen {g:4d}/{lp.gens}  compiling the evaluation (once a run) ...")
     t_gen = time.time()
-    with runtime.heartbeat(lp.log, "compiling", on=g == lp.g0 and lp.cold):
-        state, f, pen, gx = lp.first(key, lp.base) if g == 0 else lp.step(key, state, lp.base)
-    row = _history_row(g, state, f, pen, gx, time.time() - lp.t0)
-    # the first generation of a (re)start compiles the evaluation, the second the GA's small steps
-    # around it (a fresh run's first `step`): neither says how long the rest will take
-    if not (lp.cold and g <= lp.g0 + 1):
+    with runtime.heartbeat(lp.log, "compiling", on=g == lp.g0 and cold):
+        out = lp.kern.first(key, lp.base, live) if g == 0 else lp.kern.step(key, state, lp.base, live)
+    state, f, pen, gx = out
+    elapsed = time.time() - lp.t0
+    if lp.kern.points is None:
+        lp.hists[0].append(_history_row(g, state.best_f, f, pen, gx, elapsed))
+    else:
+        best = np.asarray(state.best_f)
+        for r in np.flatnonzero(live):
+            lp.hists[r].append(_history_row(g, best[r], f[r], pen[r], gx[r], elapsed))
+    # the first generation of a (re)start compiles the evaluation, the second the strategy's small
+    # steps around it (a fresh run's first `step`): neither says how long the rest will take
+    if not (cold and g <= lp.g0 + 1):
         lp.timed.append(time.time() - t_gen)
-    lp.hist.append(row)
-    lp.log(_progress(g, lp.gens, row, lp.prob.objective.unit, lp.timed))
+    lp.log(_progress(lp, g, state, elapsed))
     return state
 
 
-def _progress(g: int, gens: int, row: list[float], unit: str, timed: list[float]) -> str:
+def _progress(lp: _Loop, g: int, state, elapsed: float) -> str:
     """One generation's line; the time left from the generations that compiled nothing."""
-    left = f"~{np.median(timed) * (gens - g):5.0f}s left" if timed else "time left after the next one"
+    left = (
+        f"~{np.median(lp.timed) * (lp.gens - g):5.0f}s left" if lp.timed else "time left after the next one"
+    )
+    if lp.kern.points is None:
+        row = lp.hists[0][-1]
+        return (
+            f"gen {g:4d}/{lp.gens}  best {row[1]:8.3f} ({lp.kern.prob.objective.unit})  gen-best Gx {row[5]:6.2f}  "
+            f"mean {row[2]:9.3f}  elapsed {elapsed:6.1f}s  {left}"
+        )
+    best, going = np.asarray(state.best_f), sum(d is None for d in lp.done)
     return (
-        f"gen {g:4d}/{gens}  best {row[1]:8.3f} ({unit})  gen-best Gx {row[5]:6.2f}  "
-        f"mean {row[2]:9.3f}  elapsed {row[-1]:6.1f}s  {left}"
+        f"  gen {g:4d}/{lp.gens}: best over points {best.max():8.3f}, worst {best.min():8.3f}, "
+        f"{going} of {len(best)} searching  elapsed {elapsed:6.1f}s  {left}"
     )
 
 
-def _generations(
-    lp: _Loop, state, ckpt: Path | None, write: bool, stop_after: int | None, test: Callable
-) -> tuple[Any, str]:
-    """Generations `lp.g0`.. until the budget, a convergence test (`test`, `stop_test`'s) or
-    `stop_after`, checkpointed to `ckpt` where `write`; the last state and what ended the run."""
-    prob, gens, hist, log = lp.prob, lp.gens, lp.hist, lp.log
-    opt = prob.cfg.optimiser
+def _converge(lp: _Loop, g: int, state) -> None:
+    """Mark each search still going whose tests hold after generation `g` (none at the last: the
+    budget ended it), with its stop line."""
+    if g >= lp.gens:
+        return
+    for i, name in enumerate(stopping.stopped_by(lp.kern, state, lp.hists)):
+        if name is not None and lp.done[i] is None:
+            lp.done[i] = name
+            lp.log(_stop_line(lp.kern, i, name, g, lp.gens, lp.hists[i]))
+
+
+def _generations(lp: _Loop, state, ckpt: Path | None, write: bool, stop_after: int | None):
+    """Generations `lp.g0`.. until the budget, every search's convergence or `stop_after`,
+    checkpointed to `ckpt` where `write`; the last state."""
+    cfg = lp.kern.prob.cfg
     with runtime.Signals(ckpt is not None) as sig:
-        for g in range(lp.g0, gens + 1):
+        for g in range(lp.g0, lp.gens + 1):
             state = _generation(lp, g, state)
             stop = not distributed.agree(sig.got is None)  # any process signalled: all stop here
             # the same state and history in every process: the same decision
-            converged = stopping.stopped_by(prob, test, state, hist)
-            if converged is not None and g < gens:
-                log(stopping.stop_line(converged, g, gens, hist, opt))
-            last = g == gens or converged is not None
-            if ckpt is not None and write and (g % int(opt.checkpoint_every) == 0 or last or stop):
-                checkpoints.save(ckpt, state, hist, prob.cfg)
+            _converge(lp, g, state)
+            finished = all(d is not None for d in lp.done)
+            last = g == lp.gens or finished
+            if ckpt is not None and write and (g % int(cfg.optimiser.checkpoint_every) == 0 or last or stop):
+                checkpoints.save_search(ckpt, lp.kern, state, lp.hists)
             if stop and not last:
                 raise runtime.Interrupted(g, sig.got or "a signal to another process", ckpt)
-            if converged is not None and g < gens:
-                return state, converged
-            if stop_after is not None and g >= stop_after:
+            if finished or (stop_after is not None and g >= stop_after):
                 break
-    if lp.g0 > gens and hist:  # resumed a finished run: what ended it then
-        return state, stopping.stopped_by(prob, test, state, hist) or "generations"
-    return state, "generations"
+    return state
+
+
+def search(
+    kern: kernel.Kernel,
+    ckpt: Path | None = None,
+    resume: bool = False,
+    log: Callable[[str], None] | None = None,
+    stop_after: int | None = None,
+    base: simulate.Params | None = None,
+    write: bool = True,
+) -> list[SearchResult]:
+    """Run the kernel's search (a group's side by side); one result per search.
+
+    The checkpoint is `ckpt` (resume reads it; `write=False`: read, never written, as in every
+    process of a distributed run but the first). `base` sets the shaft and geometry (traced: a new
+    one does not recompile; a group's points' `bases` by default). With `ckpt`, SIGTERM or SIGINT
+    ends the run after the generation in hand, checkpointed, with `runtime.Interrupted`; in a
+    distributed run every process stops after the same generation when any of them got the signal.
+    """
+    log = log or (lambda s: print(s, file=sys.stderr, flush=True))
+    prob = kern.prob
+    if base is None:
+        base = prob.default_params if kern.points is None else kern.points.bases
+    state, hists, done, g0 = _start(kern, ckpt if resume else None, log)
+    t0 = time.time() - max((h[-1][-1] for h in hists if h), default=0.0)
+    lp = _Loop(
+        kern,
+        int(prob.cfg.optimiser.generations),
+        g0,
+        jax.random.PRNGKey(int(prob.cfg.optimiser.seed)),
+        base,
+        t0,
+        log,
+        hists,
+        done,
+    )
+    state = _generations(lp, state, ckpt, write, stop_after)
+    return [_result(lp, state, i) for i in range(len(hists))]
+
+
+def _result(lp: _Loop, state, i: int) -> SearchResult:
+    one = state if lp.kern.points is None else jax.tree_util.tree_map(lambda a: a[i], state)
+    return SearchResult(
+        best_x=np.asarray(one.best_x),
+        best_f=float(one.best_f),
+        history=np.asarray(lp.hists[i]),
+        names=lp.kern.prob.names,
+        state=one,
+        stopped=lp.done[i] or "generations",
+    )
 
 
 def optimise(
@@ -192,41 +240,14 @@ def optimise(
     log: Callable[[str], None] | None = None,
     stop_after: int | None = None,
     base: simulate.Params | None = None,
-    step_fns: tuple | None = None,
+    kern: kernel.Kernel | None = None,
     write: bool = True,
-    cold: bool | None = None,
-) -> dict:
-    """Run the search; returns {'best_x', 'best_f', 'history', 'names', 'state', 'stopped'}
-    ('stopped': "generations", "plateau" or the name of the strategy's test that ended it).
-
-    Checkpoints go under `out` (resume reads them; `write=False`: read, never written, as in every
-    process of a distributed run but the first). `base` sets the shaft (traced: a new shaft does
-    not recompile); `step_fns` reuses the compiled functions of an earlier call (`make_steps`), or
-    gives another engine's (engines.py; `cold`: they compile in this call, as MJX's do without).
-    With `out`, SIGTERM or SIGINT ends the run after the generation in hand, checkpointed, with
-    `runtime.Interrupted`; in a distributed run every process stops after the same generation when any
-    of them got the signal.
-    """
-    log = log or (lambda s: print(s, file=sys.stderr, flush=True))
-    opt = prob.cfg.optimiser
-    gens = int(opt.generations)
-    base = prob.default_params if base is None else base
-    first, step = step_fns or make_steps(prob)
-    base_key = jax.random.PRNGKey(int(opt.seed))
+) -> SearchResult:
+    """One search of `prob` (`search` of its kernel, `kernel.build(prob)` unless `kern` is given:
+    an earlier call's compiled functions, or another engine's, read with `prob`'s budget),
+    checkpointed under the run directory `out`."""
     ckpt = out / checkpoints.CHECKPOINT if out is not None else None
     if out is not None and write:
         out.mkdir(parents=True, exist_ok=True)
-    test = stopping.stop_test(prob)
-    state, hist, g0 = _start(prob, ckpt if resume else None, log, test)
-    t0 = time.time() - (hist[-1][-1] if hist else 0.0)
-    cold = step_fns is None if cold is None else cold
-    lp = _Loop(prob, gens, g0, base_key, base, first, step, cold, t0, log, hist, [])
-    state, stopped = _generations(lp, state, ckpt, write, stop_after, test)
-    return {
-        "best_x": np.asarray(state.best_x),
-        "best_f": float(state.best_f),
-        "history": np.asarray(hist),
-        "names": prob.names,
-        "state": state,
-        "stopped": stopped,
-    }
+    kern = kernel.build(prob) if kern is None else dataclasses.replace(kern, prob=prob)
+    return search(kern, ckpt, resume, log, stop_after, base, write)[0]

@@ -4,34 +4,17 @@ and the line that says which."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Any
-
-import jax
-import numpy as np
-
 from .. import config
-from . import problem, strategies
 
 
-def stop_test(prob: problem.Problem) -> Callable[[Any], str | None]:
-    """The name of the first of the strategy's own convergence tests (`strategies.Strategy.stops`)
-    that holds for a state, or None."""
-    opt = prob.cfg.optimiser
-    strat = strategies.get(opt.strategy)
-    gp = strat.make_params(opt, prob.lo, prob.hi)
-    fired = jax.jit(lambda st: strat.stops(st, gp))
-
-    def first(state) -> str | None:
-        hits = np.asarray(fired(state))
-        return strat.tests[int(np.argmax(hits))] if hits.any() else None
-
-    return first
-
-
-def stopped_by(prob: problem.Problem, test: Callable, state, hist: list) -> str | None:
-    """What ends the run after this generation: the strategy's own test, else the plateau rule."""
-    return test(state) or ("plateau" if plateau(hist, prob.cfg.optimiser) is not None else None)
+def stopped_by(kern, state, hists: list[list]) -> list[str | None]:
+    """What ends each of the kernel's searches (kernel.py) after this generation: the strategy's
+    own test (`strategies.Strategy.stops`, the first that holds), else the plateau rule, else None;
+    `hists` holds each search's history."""
+    opt = kern.prob.cfg.optimiser
+    return [
+        t or ("plateau" if plateau(h, opt) is not None else None) for t, h in zip(kern.stops(state), hists)
+    ]
 
 
 def stop_line(name: str, generation: int, gens: int, hist: list, opt: config.Optimiser) -> str:

@@ -1,7 +1,7 @@
 """The search strategies a run can use, by name (`optimiser.strategy`).
 
 MacKenzie & Sprigings (2009) used "an evolutionary algorithm approach, as generally expressed in
-theory by Michalewicz": `ga` (optimiser.py), the default, for replication. `cmaes` (cmaes.py) is
+theory by Michalewicz": `ga` (ga.py), for replication. `cmaes` (cmaes.py) is
 one CMA-ES; `restarts` (restarts.py) is CMA-ES restarted side by side, measured against both in
 docs/strategies.md. Every strategy is `init(key, params, pop) ->
 state`, `ask(key, state, params) -> x`, `tell(state, x, f, params) -> state`, with a state holding
@@ -23,7 +23,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .. import config
-from . import cmaes, optimiser, restarts
+from . import cmaes, ga, restarts
 
 
 @dataclass(frozen=True)
@@ -50,8 +50,8 @@ class Strategy:
         return {f.name: tuple(getattr(state, f.name).shape) for f in dataclasses.fields(state)}
 
 
-def _ga_params(opt: config.Optimiser, lo, hi) -> optimiser.GAParams:
-    return optimiser.GAParams(
+def _ga_params(opt: config.Optimiser, lo, hi) -> ga.GAParams:
+    return ga.GAParams(
         lo=jnp.asarray(lo),
         hi=jnp.asarray(hi),
         crossover_rate=jnp.asarray(opt.crossover_rate),
@@ -93,12 +93,12 @@ STRATEGIES = {
             "the paper's real-coded GA (Michalewicz): elitism, tournaments, blend crossover, "
             "non-uniform mutation",
             _ga_params,
-            optimiser.init,
-            optimiser.ask,
-            lambda st, x, f, _p: optimiser.tell(st, x, f),
-            optimiser.GAState,
-            optimiser.STOP_TESTS,
-            optimiser.stops,
+            ga.init,
+            ga.ask,
+            lambda st, x, f, _p: ga.tell(st, x, f),
+            ga.GAState,
+            ga.STOP_TESTS,
+            ga.stops,
         ),
         Strategy(
             "cmaes",

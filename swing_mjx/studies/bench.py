@@ -15,6 +15,7 @@ fresh process), peak memory (max RSS) and how the cost grows with population and
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import platform
@@ -32,7 +33,7 @@ import numpy as np
 
 from .. import config, runtime
 from ..physics import controls, native
-from ..search import optimiser, problem, run
+from ..search import ga, kernel, problem
 
 
 def _pop(key: jax.Array, prob: problem.Problem, n: int) -> jax.Array:
@@ -113,15 +114,16 @@ def native_eval(prob: problem.Problem, pop: int, repeats: int = REPEATS) -> dict
 
 def ga_overhead(prob: problem.Problem, pop: int) -> dict:
     """Time of one GA ask + tell (selection, crossover, mutation, elitism) without the evaluation."""
-    gp = run.ga_params(prob)
+    opt = dataclasses.replace(prob.cfg.optimiser, strategy="ga")
+    gp = kernel.strategy_of(opt).make_params(opt, prob.lo, prob.hi)
     key = jax.random.PRNGKey(0)
-    st = optimiser.init(key, gp, pop)
-    st = optimiser.tell(st, st.pop, jnp.arange(pop, dtype=float))
+    st = ga.init(key, gp, pop)
+    st = ga.tell(st, st.pop, jnp.arange(pop, dtype=float))
 
     @jax.jit
     def ga_step(k, st):
-        x = optimiser.ask(k, st, gp)
-        return optimiser.tell(st, x, jnp.sum(x, axis=1))
+        x = ga.ask(k, st, gp)
+        return ga.tell(st, x, jnp.sum(x, axis=1))
 
     jax.block_until_ready(ga_step(key, st))
     return {"population": pop, **_times(lambda: jax.block_until_ready(ga_step(key, st)), 20)}

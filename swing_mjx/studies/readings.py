@@ -4,7 +4,7 @@ The paper's lost figures 1-3 leave the geometry open (geometry.py lists the choi
 is one set of those choices. Readings share the model's structure (bodies, joints, masses), so each
 one is a `GeometryParams` (body frames, joint axes, ball) traced through one compiled simulation,
 and the GA runs on every reading's population side by side, as a sweep's points do (the sweep's
-multi-point search, sweeps/search.py).
+multi-point search on MJX, sweeps/search.py).
 
 Each reading's optimum is then held against the paper's mechanisms (`checks.CHECKS`, and the hub's
 height at the address: `checks.TARGETS`): how the clubhead speed is made, not only how large it is. `score` is
@@ -105,7 +105,8 @@ def optimise_readings(
     """Best member (R, n) and fitness (R,) of each of R readings (`geo` with leading R) after
     `generations` generations of the paper's GA (whatever `optimiser.strategy` says: the readings
     are compared under the paper's search) at `pop` members, the plateau rule off: the sweep's
-    multi-point search (sweeps/search.py: one compiled evaluation, common random numbers)."""
+    multi-point search on MJX, which traces the geometry (sweeps/search.py: one compiled
+    evaluation, common random numbers)."""
     opt = {
         "strategy": "ga",
         "population": pop,
@@ -116,8 +117,9 @@ def optimise_readings(
     ga = problem.make_problem(config.merge(prob.cfg, {"optimiser": opt}), prob.setup)
     n_read = jax.tree_util.tree_leaves(geo)[0].shape[0]
     bases = dataclasses.replace(simulate.broadcast(ga.default_params, n_read), geometry=geo)
-    res = search.optimise_group(ga, bases, [f"reading {i}" for i in range(n_read)], log=log)
-    return res["best_x"], res["best_f"]
+    kern = search.group_kernel(ga, bases, [f"reading {i}" for i in range(n_read)], engine="mjx")
+    res = search.optimise_group(kern, log=log)
+    return np.stack([r.best_x for r in res]), np.array([r.best_f for r in res])
 
 
 def results(

@@ -25,13 +25,14 @@ time over fast's time: a lower bound.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable
 
 import numpy as np
 
 from .. import config
-from ..search import engines, native_search, problem, run
+from ..search import kernel, native_search, problem, run
 from . import best_known as known
 
 PAPER = {
@@ -47,33 +48,31 @@ def paper_config(cfg: config.Config, budget: tuple[int, int] = PAPER_BUDGET) -> 
     return config.merge(cfg, {**PAPER, "optimiser": opt})
 
 
-def _recording(step_fns: tuple, seen: list) -> tuple[Callable, Callable]:
-    """The step functions, keeping each generation's best member (the history's rows)."""
-    first, step = step_fns
+def _recording(kern: kernel.Kernel, seen: list) -> kernel.Kernel:
+    """The kernel, its steps keeping each generation's best member (the history's rows)."""
 
-    def f(key, base):
-        out = first(key, base)
+    def f(*args):
+        out = kern.first(*args)
         seen.append(np.asarray(out[0].best_x))
         return out
 
-    def s(key, st, base):
-        out = step(key, st, base)
+    def s(*args):
+        out = kern.step(*args)
         seen.append(np.asarray(out[0].best_x))
         return out
 
-    return f, s
+    return dataclasses.replace(kern, first=f, step=s)
 
 
 def search(cfg: config.Config, engine: str, log: Callable[[str], None]) -> dict:
     """One search, timed from its start; each generation's best and the seconds to it."""
     t0 = time.time()
     prob = problem.make_problem(cfg)
-    fns = engines.get(engine).make_steps(prob)
     seen: list = []
-    res = run.optimise(prob, step_fns=_recording(fns, seen), log=lambda _s: None)
-    hist = res["history"]  # its elapsed column counts from optimise's start (compiles included)
+    res = run.optimise(prob, kern=_recording(kernel.build(prob, engine=engine), seen), log=lambda _s: None)
+    hist = res.history  # its elapsed column counts from optimise's start (compiles included)
     build = time.time() - t0 - hist[-1, -1]  # making the problem before it
-    log(f"  {engine}: {len(hist)} generations in {time.time() - t0:.1f} s, search best {res['best_f']:.3f}")
+    log(f"  {engine}: {len(hist)} generations in {time.time() - t0:.1f} s, search best {res.best_f:.3f}")
     return {
         "engine": engine,
         "best_x": np.stack(seen),

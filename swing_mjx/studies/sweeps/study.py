@@ -53,33 +53,38 @@ def point_configs(cfg: config.Config) -> tuple[list[dict], list[config.Config]]:
     return plist, [points.point_config(cfg, p) for p in plist]
 
 
-def _search(k: int, g: points.Group, cfgs: list, labels: list, files: SweepDir | None, log) -> dict:
+def _search(k: int, g: points.Group, cfgs: list, labels: list, files: SweepDir | None, log) -> list:
+    """Group `k`'s search on the config's engine: MJX reads each point's Params, the C engine each
+    point's own problem (its model built from its config, as `optimise` builds it)."""
     prob = problem.make_problem(g.cfg)
-    bases = points.stack(
-        [points.params_of(cfgs[i], model.build(cfgs[i]), g.geometry_traced) for i in g.members]
-    )
+    native = g.cfg.optimiser.engine == "native"
+    probs = tuple(problem.make_problem(cfgs[i]) for i in g.members) if native else ()
+    builts = [p.setup.built for p in probs] or [model.build(cfgs[i]) for i in g.members]
+    bases = points.stack([points.params_of(cfgs[i], b, g.geometry_traced) for i, b in zip(g.members, builts)])
+    kern = search.group_kernel(prob, bases, [labels[i] for i in g.members], probs)
     ckpt = None if files is None else files.checkpoint(k)
     log(
         f"group {k}: {len(g.members)} points x {g.cfg.optimiser.population} members, "
-        f"{g.cfg.optimiser.generations} generations ({g.cfg.optimiser.strategy}); compiling its search ..."
+        f"{g.cfg.optimiser.generations} generations ({g.cfg.optimiser.strategy}, "
+        f"on {kern.engine.describe}) ..."
     )
-    return search.optimise_group(prob, bases, [labels[i] for i in g.members], ckpt, log)
+    return search.optimise_group(kern, ckpt, log)
 
 
-def _report(i: int, k: int, point: dict, cfg: config.Config, res: dict, j: int, log) -> dict:
-    """Point `i`'s result: its optimum (member `j` of its group's search) re-simulated on the C engine."""
+def _report(i: int, k: int, point: dict, cfg: config.Config, res, log) -> dict:
+    """Point `i`'s result: its optimum (`res`, its search's result) re-simulated on the C engine."""
     prob = problem.make_problem(cfg)
-    rep, _ = analysis.analyse(prob, res["best_x"][j], log=log)
+    rep, _ = analysis.analyse(prob, res.best_x, log=log)
     return {
         "point": i,
         "label": points.label(point),
         "keys": point,
         "group": k,
         "status": rep["status"],
-        "fitness": float(res["best_f"][j]),
-        "generations_run": int(res["generations_run"]),
-        "stopped": res["stopped"],
-        "variables": dict(zip(prob.names, map(float, res["best_x"][j]))),
+        "fitness": float(res.best_f),
+        "generations_run": res.generations_run,
+        "stopped": res.stopped,
+        "variables": dict(zip(prob.names, map(float, res.best_x))),
         "report": rep,
     }
 
@@ -96,10 +101,9 @@ def _point_line(i: int, label: str, r: dict) -> str:
     )
 
 
-def _run_groups(plist, cfgs, grps, files: SweepDir | None, writer, log) -> tuple[dict[int, dict], int]:
+def _run_groups(plist, cfgs, grps, files: SweepDir | None, writer, log) -> dict[int, dict]:
     labels = [points.label(p) for p in plist]
     results: dict[int, dict] = {}
-    compiles = 0
     for k, g in enumerate(grps):
         for i in g.members:
             if files is not None and (r := files.finished(i, labels[i])) is not None:
@@ -109,16 +113,15 @@ def _run_groups(plist, cfgs, grps, files: SweepDir | None, writer, log) -> tuple
             log(f"group {k}: all {len(g.members)} points done already")
             continue
         res = _search(k, g, cfgs, labels, files, log)
-        compiles += res["compiles"]
         if not writer:
             continue
         for j, i in enumerate(g.members):
             if i in todo:
-                results[i] = _report(i, k, plist[i], cfgs[i], res, j, log)
+                results[i] = _report(i, k, plist[i], cfgs[i], res[j], log)
                 if files is not None:
                     files.save_point(i, results[i], cfgs[i])
                 log(_point_line(i, labels[i], results[i]))
-    return results, compiles
+    return results
 
 
 def run_sweep(
@@ -140,18 +143,13 @@ def run_sweep(
         log = lambda s: None  # noqa: E731
     files = SweepDir(out) if out is not None and writer else None
     log(
-        f"sweep: {len(plist)} points in {len(grps)} group(s) of traced settings, one compiled search each "
-        f"({', '.join(str(len(g.members)) for g in grps)} points), on MJX"
-        + (
-            f" (optimiser.engine '{cfg.optimiser.engine}' is for optimise)"
-            if cfg.optimiser.engine != "mjx"
-            else ""
-        )
+        f"sweep: {len(plist)} points in {len(grps)} group(s) of traced settings, one search each "
+        f"({', '.join(str(len(g.members)) for g in grps)} points), on optimiser.engine '{cfg.optimiser.engine}'"
     )
     if files is not None:
         files.open(cfg, argv, resume)
     try:
-        results, compiles = _run_groups(plist, cfgs, grps, files, writer, log)
+        results = _run_groups(plist, cfgs, grps, files, writer, log)
     except runtime.Interrupted as e:
         log(
             f"swing-mjx: stopped by {e.signame} after generation {e.gen}, checkpoint in {e.checkpoint}: "
@@ -160,7 +158,6 @@ def run_sweep(
         return runtime.EXIT_INTERRUPTED
     if not writer:
         return 0
-    log(f"compiles: {compiles} search evaluation(s) compiled for {len(grps)} group(s)")
     group_of = {i: k for k, g in enumerate(grps) for i in g.members}
     rows = [table.row(i, group_of[i], plist[i], results[i]) for i in range(len(plist))]
     keys = list(dict.fromkeys(k for p in plist for k in p))
