@@ -78,3 +78,18 @@ def test_the_guides_python_example_runs(monkeypatch):
     scope: dict = {}
     exec(compile(blocks[0], "docs/guide.md", "exec"), scope)  # noqa: S102 (the guide's own example)
     assert scope["fitness"].shape == (64,)
+
+
+def test_every_entry_of_the_docs_index_says_whether_it_is_current():
+    """Each entry of docs/index.md ends with its status: current, superseded by an entry that
+    exists, or outdated (an older default, not rerun); and the README stays at most 200 lines."""
+    text = (ROOT / "docs/index.md").read_text()
+    entries = re.split(r"\n(?=- \[)", text.split("## The guide", 1)[1])[1:]
+    assert len(entries) >= 10
+    for entry in entries:
+        entry = re.sub(r"\n## .*", "", entry, flags=re.S).replace("\n  ", " ")
+        m = re.search(r"Status: (current|superseded by \[[^\]]+\]\(([^)]+)\)|outdated: )", entry)
+        assert m, entry[:80]
+        if m.group(2):
+            assert (ROOT / "docs" / m.group(2)).is_file(), m.group(2)
+    assert len((ROOT / "README.md").read_text().splitlines()) <= 200

@@ -59,3 +59,23 @@ def test_every_research_record_has_its_readme():
     for record in records:
         assert re.match(r"\d{4}-\d\d-\d\d_[a-z0-9_]+$", record.name), record.name
         assert (record / "README.md").is_file(), record
+
+
+STATUS = re.compile(r"^(current\b.*|superseded by \[[^\]]+\]\(([^)]+)\).*|outdated: .+)$")
+
+
+def test_every_research_record_says_whether_it_is_current():
+    """Each row of the index's research table has a status, `current`, `superseded by` a record
+    that exists, or `outdated: ...` (an older default, not rerun), and each record's README has
+    a Status line of its own."""
+    index = (ROOT / "experiments/README.md").read_text()
+    rows = [line for line in index.splitlines() if re.match(r"^\| \[\d{4}-\d\d-\d\d_", line)]
+    records = {d.name for d in (ROOT / "experiments").iterdir() if d.is_dir() and d.name != "__pycache__"}
+    assert len(rows) == len(records)
+    for row in rows:
+        name, status = re.match(r"^\| \[([^\]]+)\]", row).group(1), row.split(" | ")[2]
+        m = STATUS.match(status)
+        assert m, f"{name}: no status ({status[:60]})"
+        if m.group(2):
+            assert (ROOT / "experiments" / m.group(2)).is_file(), f"{name}: {m.group(2)} does not exist"
+        assert "**Status:**" in (ROOT / "experiments" / name / "README.md").read_text(), name
