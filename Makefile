@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed
 TEST_WORKERS ?= 2
 TEST_OPTS := $(if $(filter 0,$(TEST_WORKERS)),,-n $(TEST_WORKERS) --dist loadfile)
 
-.PHONY: run test test-all lint docs bench clean
+.PHONY: run test test-all lint docs bench results clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -34,6 +34,18 @@ docs: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/swing-mjx bench
+
+# every study on today's default into runs/results/ (hours; resumable: run it again to go on), then
+# docs/results_summary.json and the README's table from the runs; QUICK=1: each at a tiny budget
+# into runs/results_quick/, its tables checked to be written, the README left as it is
+results: $(STAMP)
+ifeq ($(QUICK),1)
+	$(BIN)/python scripts/results.py run --quick --out runs/results_quick
+	$(BIN)/python scripts/results.py table runs/results_quick --store runs/results_quick/summary.json --readme runs/results_quick/README.md
+else
+	$(BIN)/python scripts/results.py run
+	$(BIN)/python scripts/results.py table
+endif
 
 clean:
 	rm -rf $(VENV) runs

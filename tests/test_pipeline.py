@@ -30,3 +30,25 @@ def test_optimise_from_python_never_overwrites_a_run(tiny_cli_run):
     _, cli_out, _, _ = tiny_cli_run
     with pytest.raises(rundir.RunDirError, match="not empty"):
         swing_mjx.optimise(config.load("configs/quick.toml", TINY), cli_out, log=lambda s: None)
+
+
+def test_a_run_compiles_each_model_once(monkeypatch, tmp_path, capsys):
+    """The pre-flight step check, the problem and the report share the run's compiled model: no
+    config's model is compiled twice in one `optimise`, the run's own first (the pre-flight)."""
+    from swing_mjx import cli
+    from swing_mjx.physics import model
+
+    monkeypatch.setattr(model, "_BUILT", {})
+    compiled: list[str] = []
+    compile_model = model.compile_model
+
+    def counted(cfg):
+        compiled.append(config.to_toml(cfg))
+        return compile_model(cfg)
+
+    monkeypatch.setattr(model, "compile_model", counted)
+    sets = [a for s in TINY for a in ("--set", s)]
+    assert cli.main(["optimise", "configs/quick.toml", "--out", str(tmp_path / "r"), *sets]) == 0
+    capsys.readouterr()
+    assert len(compiled) == len(set(compiled)) >= 2  # the run's model, the report's step's
+    assert compiled[0] == config.to_toml(config.load("configs/quick.toml", TINY))

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import json
 import re
 import runpy
 import subprocess
@@ -79,3 +80,38 @@ def test_every_research_record_says_whether_it_is_current():
         if m.group(2):
             assert (ROOT / "experiments" / m.group(2)).is_file(), f"{name}: {m.group(2)} does not exist"
         assert "**Status:**" in (ROOT / "experiments" / name / "README.md").read_text(), name
+
+
+def _results():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("results", ROOT / "scripts/results.py")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules["results"] = mod  # its dataclasses look their module up
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_the_readmes_results_table_is_what_the_stored_runs_give(capsys):
+    """scripts/results.py renders the README's table from docs/results_summary.json, byte for byte."""
+    assert _results().main(["table", "--check"]) == 0, capsys.readouterr().out
+
+
+def test_a_results_table_is_written_from_run_directories(tiny_cli_run, tmp_path):
+    """`table` on a folder holding a finished run: its row has the run's numbers and provenance,
+    the other studies say they have not run; the file it writes renders back to the same table."""
+    import shutil
+
+    results = _results()
+    shutil.copytree(tiny_cli_run[1], tmp_path / "runs" / "default")
+    store, readme = tmp_path / "summary.json", tmp_path / "README.md"
+    assert (
+        results.main(["table", str(tmp_path / "runs"), "--store", str(store), "--readme", str(readme)]) == 0
+    )
+    rows = json.loads(store.read_text())
+    assert [r["study"] for r in rows] == [s.name for s in results.STUDIES]
+    assert "by the report" in rows[0]["result"] and rows[0]["commit"] != "?"
+    assert all(r["result"] is None for r in rows[1:])
+    text = readme.read_text()
+    assert "| default: the default run" in text and text.count("not run yet") == len(rows) - 1
+    assert results.main(["table", "--check", "--store", str(store), "--readme", str(readme)]) == 0

@@ -108,7 +108,23 @@ def paper_q_to_qpos(q: np.ndarray, nq: int) -> np.ndarray:
     return qpos
 
 
+# the last configs' compiled models, by their TOML: a Built is read and never changed after `build`,
+# so the pre-flight check, the problem and the report of one run share one compile
+_BUILT: dict[str, Built] = {}
+_KEEP = 8
+
+
 def build(cfg: config.Config) -> Built:
+    """The compiled model of a config (compiled once for the last few configs: `compile_model`)."""
+    key = config.to_toml(cfg)
+    if key not in _BUILT:
+        if len(_BUILT) >= _KEEP:
+            _BUILT.pop(next(iter(_BUILT)))
+        _BUILT[key] = compile_model(cfg)
+    return _BUILT[key]
+
+
+def compile_model(cfg: config.Config) -> Built:
     """Compile the model for a config; shaft stiffness calibrated from its flex (see shaft.py)."""
     rigid = cfg.shaft.flex == "rigid"
     g = geometry.derive(cfg.geometry, cfg.segments, cfg.initial.q_deg)

@@ -13,6 +13,8 @@ warns at every step), never to stdout (where a `--json` command prints) nor to a
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import os
 import sys
 
@@ -22,6 +24,12 @@ import numpy as np
 from .. import config
 from ..names import PAPER_OFFSET
 from . import controls, model, muscles, outcomes, simulate
+
+INTEGRATORS = {
+    "euler": mujoco.mjtIntegrator.mjINT_EULER,
+    "rk4": mujoco.mjtIntegrator.mjINT_RK4,
+    "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+}
 
 _quiet = [False]  # `diverges` reads the instability itself; its caller says it in one line
 _said: set[str] = set()  # the kinds of warning this swing said already: an unstable one warns every step
@@ -220,12 +228,17 @@ def population_rollout(
 
 def diverges(cfg: config.Config, integrator: str, dt: float) -> bool:
     """Whether the config's own swing goes non-finite on the C engine at this step (MuJoCo's
-    warning about it is held back: the caller says it in its own words)."""
+    warning about it is held back: the caller says it in its own words). The config's own model
+    (model.build's, shared with the run) with the step and integrator changed on a copy."""
     c = config.merge(cfg, {"sim": {"integrator": integrator, "dt": dt}})
+    built = model.build(cfg)
+    m = copy.copy(built.mj)
+    m.opt.timestep = dt
+    m.opt.integrator = INTEGRATORS[integrator]
     genes = controls.from_config(controls.Timing, c.timing)
     _quiet[0] = True
     try:
-        rows, _, _ = trajectory(model.build(c), c, genes, c.sim.n_steps)
+        rows, _, _ = trajectory(dataclasses.replace(built, mj=m), c, genes, c.sim.n_steps)
     finally:
         _quiet[0] = False
     return not np.isfinite(rows).all()
