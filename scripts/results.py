@@ -61,7 +61,7 @@ STUDIES = (
         "shaft_sweep",
         "the flexes re-optimised at the sweep's budget",
         ("sweep", "configs/shaft_sweep.toml"),
-        None,
+        9.3,
     ),
     Study("sequel", "the sequel's three golfers by five shafts", ("sweep", "configs/sequel.toml"), None),
     Study("carry", "the carry objective", ("optimise", "configs/carry.toml"), None),
@@ -104,10 +104,12 @@ def _minutes(m: float | None) -> str:
 
 
 def _expected(studies: list[Study]) -> str:
-    """The whole's time: the measured studies' sum, and how many have no measured time."""
-    known = sum(s.minutes for s in studies if s.minutes is not None)
-    unknown = sum(s.minutes is None for s in studies)
-    return f"about {_minutes(known)}" + (f" and {unknown} not yet measured" if unknown else "")
+    """The whole's time: the measured studies' sum, and how many have no measured time yet."""
+    known = [s.minutes for s in studies if s.minutes is not None]
+    unknown = len(studies) - len(known)
+    parts = [f"about {_minutes(sum(known))}"] if known else []
+    parts += [f"{unknown} {'study' if unknown == 1 else 'studies'} not yet timed"] if unknown else []
+    return " and ".join(parts) or "nothing"
 
 
 def run(out: Path, names: list[str], quick: bool) -> int:

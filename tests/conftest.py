@@ -16,7 +16,7 @@ from swing_mjx.physics import controls, model, simulate
 
 # the search's default step is RK4, which MJX compiles in about 90 s on a 2-core CPU against 10 s for
 # Euler; the tests that step MJX step the default problem at Euler (the same model and measures),
-# and tests/test_native_search.py checks MJX's RK4 against the C engine's
+# and tests/search/test_native_search.py checks MJX's RK4 against the C engine's
 MJX_STEP = {"sim": {"integrator": "euler"}}
 
 

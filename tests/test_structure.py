@@ -197,3 +197,14 @@ def test_no_layer_imports_one_above_it():
         if d not in LAYER_ORDER and _layer(d) > _layer(m)
     ]
     assert not ups, ups
+
+
+def test_the_tests_mirror_the_package():
+    """A folder of tests per layer (tests/physics/, tests/search/, ...); the cross-cutting ones
+    (structure, robustness, packaging, the docs, the CLI's start) at the top."""
+    tests = pathlib.Path(__file__).resolve().parent
+    for layer in LAYER_ORDER:
+        assert (PKG / layer).is_dir() and list((tests / layer).glob("test_*.py")), layer
+    layer_modules = {p.stem for layer in LAYER_ORDER for p in (PKG / layer).rglob("*.py")}
+    top = [p.stem.removeprefix("test_") for p in tests.glob("test_*.py")]
+    assert not [t for t in top if t in layer_modules], top

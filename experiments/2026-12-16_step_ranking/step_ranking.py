@@ -9,7 +9,7 @@ the bounds: most miss the ball, so the no-impact and miss penalties order them) 
 config's timing, the default geometry's optimum, each gene moved by N(0, sigma), clipped to the
 bounds: the region the search ends in). Every member is simulated on the C engine (float64; the MJX
 search computes the same step in float32, equal to the C step within 0.05 deg over a swing:
-tests/test_physics.py) at each candidate step and at the reference (RK4, `sim.report_dt`), scored
+tests/physics/test_physics.py) at each candidate step and at the reference (RK4, `sim.report_dt`), scored
 with the config's objective, and compared: Spearman's rank correlation, how many of the reference's
 top 10 are the candidate's top 10, the largest |dGx| over members that hit the ball, members that
 diverged, and the regret: the reference fitness of the candidate's best member below the reference's

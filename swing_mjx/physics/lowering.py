@@ -12,7 +12,7 @@ with, for every equation (also inside `pjit`, `scan` and `while_loop` bodies):
   implicit-damping solve) -> the column-by-column algorithm, unrolled;
 * `triangular_solve` -> forward or back substitution, unrolled.
 
-The rewritten function computes the same numbers up to float rounding (tests/test_lowering.py).
+The rewritten function computes the same numbers up to float rounding (tests/physics/test_lowering.py).
 It is meant for the forward evaluation (the GA's); `run.py` applies it on CPU only
 (`lowering_enabled`). Gradients flow through the rewritten primitives too, but the gradient polish
 uses the plain function.

@@ -5,7 +5,7 @@ over the host's devices, the whole evaluation and the strategy's `tell` in one c
 (kernel.py). `native` steps the same population on MuJoCo's C engine, every member by one
 `mujoco.rollout` call over all cores (the default), the muscle law in numpy between steps, and scores it with the
 same measures, summary and objective (native_search.py; the fitness agrees with MJX's to about
-0.002 m/s, float64 against float32: tests/test_native_search.py).
+0.002 m/s, float64 against float32: tests/search/test_native_search.py).
 
 Neither is in MacKenzie & Sprigings (2009), whose model was Autolev's equations; the choice is
 one of speed only. On this project's 2-core CPU (docs/performance.md) the C engine ran CMA-ES's

@@ -9,7 +9,7 @@ clubhead point's velocity and the club's centre-of-mass velocity. After the swin
 past impact, or the horizon) the same measures (outcomes.sample, outcomes.radial_force) and the
 same accumulation (simulate.summary_of_rows) as the MJX search turn them into Summaries, and the
 objective scores them as problem.evaluate does. The two engines' fitness then differ only by their
-arithmetic (float64 here, float32 in MJX): tests/test_native_search.py.
+arithmetic (float64 here, float32 in MJX): tests/search/test_native_search.py.
 """
 
 from __future__ import annotations

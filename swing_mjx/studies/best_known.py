@@ -10,7 +10,7 @@ The file also keeps the keys that define the problem (`problem`: every config ke
 search's own settings, `PROBLEM_EXCLUDED`), so that a config whose physics, objective, penalties
 or genes' bounds differ is never compared with it: `of(cfg)` is None there. A change of the
 default's model therefore needs the optimum earned again (experiments/2026-12-22_best_known/), and
-tests/test_best_known.py fails until it is.
+tests/studies/test_best_known.py fails until it is.
 
 Not in MacKenzie & Sprigings (2009), who report one GA run's optimum.
 """

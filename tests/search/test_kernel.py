@@ -10,10 +10,11 @@ import numpy as np
 import pytest
 
 from swing_mjx import config
-from swing_mjx.search import kernel, problem, run
+from swing_mjx.measures import objectives
+from swing_mjx.search import engines, kernel, native_search, problem, run
 from swing_mjx.studies.sweeps import points, search, study
 
-PKG = Path(__file__).resolve().parents[1] / "swing_mjx"
+PKG = Path(__file__).resolve().parents[2] / "swing_mjx"
 SMALL = [
     "sim.horizon=0.3",
     "sim.dt=0.0005",
@@ -109,3 +110,28 @@ def test_a_group_on_mjx_and_one_on_the_c_engine_read_their_own_inputs():
     assert kern.engine.name == "native" and len(kern.points.problems) == 2
     mjx = kernel.build(kern.prob, kern.points, engine="mjx")
     assert mjx.engine.traced and float(mjx.points.bases.tm_scale[1]) == pytest.approx(1.1)
+
+
+@pytest.mark.parametrize("engine", sorted(engines.ENGINES))
+def test_every_engine_runs_the_same_search_loop(engine):
+    """The engine registry's contract: each engine's kernel steps a tiny problem through the one
+    loop to a finite best, its state told once a generation, and names itself."""
+    cfg = config.load("configs/quick.toml", [*SMALL, "optimiser.generations=1"])
+    kern = kernel.build(problem.make_problem(cfg), engine=engine)
+    res = run.optimise(kern.prob, kern=kern, log=lambda s: None)
+    assert kern.engine.name == engine and kern.engine.traced == (engine == "mjx")
+    assert np.isfinite(res.best_f) and int(res.state.gen) == 2 and len(res.history) == 2
+    assert res.best_f == pytest.approx(float(np.max(res.history[:, 1])))
+
+
+@pytest.mark.parametrize("name", sorted(objectives.OBJECTIVES))
+def test_every_objective_scores_the_configs_swing(name):
+    """The objective registry's contract: each objective's problem scores the config's own swing
+    on the C engine to a finite fitness, with one gene a control."""
+    sets = [*SMALL, f'optimiser.objective="{name}"']
+    if objectives.get(name).uses_golfer:
+        sets.append('golfer.csv="configs/golfer_example.csv"')
+    prob = problem.make_problem(config.load("configs/quick.toml", sets))
+    x = (prob.lo + prob.hi) / 2
+    f, pen, gx = native_search.evaluate(prob, x[None])
+    assert np.isfinite(f[0]) and f[0] > objectives.WORST / 2 and len(prob.names) == len(x)

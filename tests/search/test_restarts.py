@@ -274,7 +274,7 @@ def test_the_stop_rule_study_replays_stood_as_the_search_counts_it():
     import importlib.util
     from pathlib import Path
 
-    path = Path(__file__).parents[1] / "experiments/2026-12-25_stop_rule/replay.py"
+    path = Path(__file__).parents[2] / "experiments/2026-12-25_stop_rule/replay.py"
     spec = importlib.util.spec_from_file_location("replay", path)
     replay = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(replay)
