@@ -49,7 +49,7 @@ def compilation_cache() -> str | None:
 
 
 # XLA's buffers for one member's batched evaluation: 11.4 KB (compiled memory analysis of the
-# evaluation at P = 64 and 256 on CPU, 2026-12-16), rounded up
+# evaluation at P = 64 and 256 on CPU: docs/performance.md), rounded up
 BYTES_PER_MEMBER = 12_000
 
 

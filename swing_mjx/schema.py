@@ -243,7 +243,7 @@ class TimingSection:
 
     # onset s, duration s per generator (torso, shoulder, arm, wrist): the default's speed optimum
     # (make run: the restarts from a driver's address with the wrist's stops, searched at RK4 0.5 ms
-    # and polished, 2026-12-24; the paper's: 0, 0.07, 0.17, 0.16 s)
+    # and polished: experiments/2026-12-24_restarts_on_row3; the paper's: 0, 0.07, 0.17, 0.16 s)
     onset: tuple[float, float, float, float] = _f([0.014567, 0.084858, 0.053655, 0.0], "s", _all_nonneg)
     duration: tuple[float, float, float, float] = _f(
         [0.391953, 0.321307, 0.317513, 0.00069], "s", _all_nonneg

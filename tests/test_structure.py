@@ -208,3 +208,17 @@ def test_the_tests_mirror_the_package():
     layer_modules = {p.stem for layer in LAYER_ORDER for p in (PKG / layer).rglob("*.py")}
     top = [p.stem.removeprefix("test_") for p in tests.glob("test_*.py")]
     assert not [t for t in top if t in layer_modules], top
+
+
+def test_no_date_in_the_package_but_a_records_name():
+    """The code states contracts; when a finding was made is its record's (a date appears only as
+    an experiment folder's name)."""
+    import re
+
+    hits = [
+        f"{p.relative_to(PKG)}:{n}"
+        for p in PKG.rglob("*.py")
+        for n, line in enumerate(p.read_text().splitlines(), 1)
+        if re.search(r"(?<!experiments/)\b20\d\d-\d\d-\d\d\b(?!_)", line)
+    ]
+    assert not hits, hits

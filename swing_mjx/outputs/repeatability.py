@@ -2,8 +2,8 @@
 millisecond, each in turn, earlier and later.
 
 No golfer repeats a swing's timing to the millisecond, and the paper's objective scores one
-swing, so a search can end on a knife edge: the default of 2026-12-22 loses 27 m/s of fitness to
-`M_Wrist`'s onset moved by 1 ms (experiments/2026-12-23_timing_tolerance). Every report says so
+swing, so a search can end on a knife edge: an optimum of an earlier default lost 27 m/s of
+fitness to `M_Wrist`'s onset moved by 1 ms (experiments/2026-12-23_timing_tolerance). Every report says so
 in `timing_sensitivity`: the loss of fitness at the search's own step, on MuJoCo's C engine (what
 the search ranks), of each searched onset and duration moved by `SHIFT_MS` either way (a move out
 of the gene's search range left out), the worst of them and their median. It reads the swing
