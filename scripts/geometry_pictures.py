@@ -1,9 +1,10 @@
-"""Pictures of the model's top-of-backswing and address poses (docs/poses.png).
+"""Pictures of the model's top-of-backswing and address poses (docs/poses_DATE.png, DATE the day it is drawn).
 
 Usage: python scripts/geometry_pictures.py [CONFIG] [--set key=value ...]
 """
 
 import argparse
+import datetime
 
 import matplotlib
 
@@ -64,7 +65,7 @@ def main(path: str | None, sets: list[str]) -> None:
         "Tz (black dotted), Sz from the lead shoulder (dashed), wrist axis from the wrist (dotted)"
     )
     fig.tight_layout()
-    fig.savefig("docs/poses.png", dpi=80)
+    fig.savefig(f"docs/poses_{datetime.date.today().isoformat()}.png", dpi=80)
 
 
 if __name__ == "__main__":

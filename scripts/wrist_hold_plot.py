@@ -2,11 +2,12 @@
 the top against the wrist's smallest included angle up to 0.16 s under the paper's onsets, coloured
 by the top arm's elevation; the default reading marked (docs/open_elements.md).
 
-Usage: python scripts/wrist_hold_plot.py wrist_hold.csv [--out docs/wrist_hold.png]
+Usage: python scripts/wrist_hold_plot.py wrist_hold.csv [--out docs/wrist_hold_DATE.png]
 """
 
 import argparse
 import csv
+import datetime
 
 import matplotlib
 
@@ -18,7 +19,7 @@ import numpy as np  # noqa: E402
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("csv")
-    ap.add_argument("--out", default="docs/wrist_hold.png")
+    ap.add_argument("--out", default=f"docs/wrist_hold_{datetime.date.today().isoformat()}.png")
     ap.add_argument("--default-hinge", type=float, default=36.72, help="the default reading's angle, deg")
     ap.add_argument("--default-wrist", type=float, default=14.14, help="its wrist's smallest angle, deg")
     a = ap.parse_args()

@@ -93,3 +93,19 @@ def test_every_entry_of_the_docs_index_says_whether_it_is_current():
         if m.group(2):
             assert (ROOT / "docs" / m.group(2)).is_file(), m.group(2)
     assert len((ROOT / "README.md").read_text().splitlines()) <= 200
+
+
+def test_every_figure_and_data_file_in_docs_is_dated():
+    """One dating convention: a measured figure or data file directly in docs/ is named
+    NAME_YYYY-MM-DD (the day it was measured); the paper's own figures end in _paper, and the
+    results' summaries carry a date per row (docs/results_summary.json)."""
+    undated = [
+        p.name
+        for p in (ROOT / "docs").iterdir()
+        if p.is_file()
+        and p.suffix != ".md"
+        and not re.search(r"_\d{4}-\d\d-\d\d\.\w+$", p.name)
+        and "_paper" not in p.name
+        and p.name != "results_summary.json"
+    ]
+    assert not undated, undated
