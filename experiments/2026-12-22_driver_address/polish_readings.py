@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import importlib.util
 import sys
 import time
 from pathlib import Path
@@ -27,23 +26,17 @@ import numpy as np
 from swing_mjx import config
 from swing_mjx.outputs import analysis
 from swing_mjx.search import polish, problem
+from swing_mjx.studies import readings
 
 ROOT = Path(__file__).resolve().parents[2]
 LIE_DEG = 58.0  # the screens' lie (geometry_search.py --lie 58 --driver-address)
 
 
-def _geometry_search():
-    spec = importlib.util.spec_from_file_location("geometry_search", ROOT / "scripts/geometry_search.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def polished_row(gs, cfg: config.Config, row: dict, index: int) -> dict:
-    drawn = {k: float(row[k]) for k in gs.RANGES} | {
+def polished_row(cfg: config.Config, row: dict, index: int) -> dict:
+    drawn = {k: float(row[k]) for k in readings.RANGES} | {
         "shoulder_axis_pose": row.get("shoulder_axis_pose", "top")
     }
-    built = gs.build_one(drawn, cfg, LIE_DEG, True)
+    built = readings.build_one(drawn, cfg, LIE_DEG, True)
     if isinstance(built, str):
         return {"row": index, "status": built}
     reading_cfg, _ = built
@@ -81,13 +74,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--out", default="polished.csv")
     args = ap.parse_args(argv)
-    gs = _geometry_search()
     cfg = config.load(args.config, args.set)
     with open(args.csv) as f:
         table = list(csv.DictReader(f))
     done = []
     for index in args.rows:
-        done.append(polished_row(gs, cfg, table[index], index))
+        done.append(polished_row(cfg, table[index], index))
         print(f"row {index}: {done[-1]}", file=sys.stderr, flush=True)
     keys = list(dict.fromkeys(k for d in done for k in d))
     with open(args.out, "w", newline="") as f:

@@ -145,3 +145,76 @@ def results(
         rep.update(posture.report(b, rows, qpos, rep["impact_time_s"]))
         out.append({"variables": dict(zip(prob.names, map(float, best_x[r]))), "fitness": f, "report": rep})
     return out
+
+
+# The whole range each open choice can take that a golfer's top of backswing allows (deg, m).
+# Sz azimuths outside 90-300 deg put the arm's lowest point behind the golfer at the address; the
+# top arm is drawn by its elevation and its angle to Sz (90 = the paper's ab/adduction plane), on the
+# side away from the target.
+# (Sz's tilt and azimuth are in the pose that geometry.shoulder_axis_pose names.)
+RANGES = {
+    "shoulder_axis_tilt_deg": (40.0, 60.0),
+    "shoulder_axis_azimuth_deg": (90.0, 300.0),
+    "top_arm_elevation_deg": (0.0, 50.0),
+    "arm_cone_deg": (70.0, 110.0),
+    "wrist_axis_deg": (-90.0, 90.0),
+    "address_q_arm_deg": (60.0, 120.0),
+    "address_torso_deg": (80.0, 110.0),
+    "ball_offset_x": (-0.10, 0.20),
+}
+
+
+def top_arm_azimuth(sz: np.ndarray, elev: float, cone: float) -> float:
+    """Azimuth (deg) of the top arm at `elev` that makes `cone` deg with `sz` (at the top), of the
+    (usually two) solutions the one pointing farthest away from the target; nan where none points
+    away (x < 0)."""
+    grid = np.arange(-180.0, 180.0, 0.25)
+    dirs = np.array([geometry.direction(elev, p) for p in grid])
+    err = np.degrees(np.arccos(np.clip(dirs @ sz, -1, 1))) - cone
+    hit = np.where(np.sign(err) != np.sign(np.roll(err, -1)))[0]
+    if len(hit) == 0:
+        return float("nan")
+    i = hit[np.argmin(dirs[hit, 0])]
+    return float(grid[i]) if dirs[i, 0] < 0 else float("nan")
+
+
+def choices(row: dict, geo: config.GeometryChoices) -> dict:
+    """A reading's [geometry] keys from a drawn row (`geo`: the config's other [geometry] keys)."""
+    ch = {k: v for k, v in row.items() if k not in ("arm_cone_deg", "ball_offset_x")}
+    sz = geometry.shoulder_axis_at_top(dataclasses.replace(geo, **ch))
+    ch["top_arm_azimuth_deg"] = top_arm_azimuth(sz, row["top_arm_elevation_deg"], row["arm_cone_deg"])
+    ch["ball_offset"] = [row["ball_offset_x"], 0.0, 0.0]
+    return ch
+
+
+def draw(n: int, seed: int) -> list[dict]:
+    rng = np.random.default_rng(seed)
+    keys = list(RANGES)
+    u = (np.argsort(rng.random((len(keys), n)), axis=1).T + rng.random((n, len(keys)))) / n
+    out = []
+    for row in u:
+        out.append({k: float(lo + f * (hi - lo)) for k, (lo, hi), f in zip(keys, RANGES.values(), row)})
+    return out
+
+
+def build_one(row: dict, cfg: config.Config, lie: float, driver: bool):
+    """One drawn reading built, or why it is unusable: with `lie` > 0 the wrist is cocked at the
+    address so that the club stands at that lie (cocked_for_lie); with `driver`, a reading
+    whose address is not a driver's (posture.ADDRESS_RANGES) or lies past the wrist's ulnar stop
+    (a stop that is on) is unusable."""
+    ch = choices(row, cfg.geometry)
+    if not np.isfinite(ch["top_arm_azimuth_deg"]):
+        return "no top arm at that elevation makes that angle with Sz"
+    try:
+        c, b = cocked_for_lie(cfg, ch, lie) if lie > 0 else build_reading(cfg, ch)
+    except (config.ConfigError, geometry.GeometryError) as e:
+        return str(e)
+    if driver:
+        at = posture.address(b)
+        outside = [k for k, inside in posture.within(at, posture.ADDRESS_RANGES).items() if not inside]
+        if outside:
+            return "not a driver's address: " + ", ".join(f"{k} {at[k]:.3g}" for k in outside)
+        q_wrist = 180.0 - c.geometry.address_wrist_deg
+        if c.passive.wrist_max_stiffness > 0 and q_wrist > c.passive.wrist_max_deg:
+            return f"the address's wrist ({q_wrist:.1f} deg) lies past the ulnar stop"
+    return c, b

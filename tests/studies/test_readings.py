@@ -81,3 +81,19 @@ def test_readings_are_searched_as_a_sweeps_points():
     np.testing.assert_allclose(best_x[0], one_x[0], rtol=1e-6)
     assert best_f[0] == pytest.approx(float(one_f[0]), abs=1e-4)
     assert best_f[1] != pytest.approx(float(best_f[0]), abs=1e-6)  # the other reading is another swing
+
+
+def test_drawn_readings_are_a_latin_hypercube_inside_the_ranges():
+    """`draw`: n readings, each key's n values one in each of n equal bins of its range."""
+    rows = readings.draw(16, seed=3)
+    assert len(rows) == 16
+    for key, (lo, hi) in readings.RANGES.items():
+        bins = sorted(int((r[key] - lo) / (hi - lo) * 16) for r in rows)
+        assert bins == list(range(16)), key
+
+
+def test_a_reading_that_cannot_be_built_says_why(cfg):
+    """`build_one`: a top arm that makes no such angle with the shoulder axis is one line, not an error."""
+    row = {k: (lo + hi) / 2 for k, (lo, hi) in readings.RANGES.items()} | {"arm_cone_deg": 179.0}
+    got = readings.build_one(row, cfg, 0.0, False)
+    assert got == "no top arm at that elevation makes that angle with Sz"
