@@ -39,7 +39,8 @@ class Study:
     name: str
     what: str
     argv: tuple[str, ...]  # swing-mjx's arguments, without --out
-    minutes: float | None  # its last whole run on this project's 2-core CPU (None: not yet measured)
+    # its last whole run on this project's 2-core CPU, often beside other work (None: not yet timed)
+    minutes: float | None
 
 
 RIGID = ("--set", 'shaft.flex="rigid"')
@@ -49,10 +50,10 @@ STUDIES = (
         "rigid", "the default re-optimised with a rigid club", ("optimise", "configs/paper.toml", *RIGID), 8.2
     ),
     Study(
-        "flex_L", "... with the L shaft", ("optimise", "configs/paper.toml", "--set", 'shaft.flex="L"'), None
+        "flex_L", "... with the L shaft", ("optimise", "configs/paper.toml", "--set", 'shaft.flex="L"'), 12.4
     ),
     Study(
-        "flex_X", "... with the X shaft", ("optimise", "configs/paper.toml", "--set", 'shaft.flex="X"'), None
+        "flex_X", "... with the X shaft", ("optimise", "configs/paper.toml", "--set", 'shaft.flex="X"'), 13.7
     ),
     Study(
         "validate", "the validation run on the synthetic golfer", ("validate", "configs/validate.toml"), 8.3
@@ -64,7 +65,7 @@ STUDIES = (
         9.3,
     ),
     Study("sequel", "the sequel's three golfers by five shafts", ("sweep", "configs/sequel.toml"), None),
-    Study("carry", "the carry objective", ("optimise", "configs/carry.toml"), None),
+    Study("carry", "the carry objective", ("optimise", "configs/carry.toml"), 6.7),
 )
 QUICK_RUN = (
     "--set",
