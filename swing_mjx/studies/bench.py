@@ -76,7 +76,8 @@ def mjx_eval(
     with runtime.heartbeat(log, f"compiling MJX's evaluation at P={pop}"):
         jax.block_until_ready(f(x, base))
     first = time.perf_counter() - t0
-    timed = _times(lambda: jax.block_until_ready(f(x, base)), repeats)
+    with runtime.heartbeat(log, f"timing MJX at P={pop} ({repeats} runs)"):
+        timed = _times(lambda: jax.block_until_ready(f(x, base)), repeats)
     sec, steps = timed["seconds"], prob.setup.n_steps
     return {
         "population": pop,
@@ -89,7 +90,9 @@ def mjx_eval(
     }
 
 
-def native_eval(prob: problem.Problem, pop: int, repeats: int = REPEATS) -> dict:
+def native_eval(
+    prob: problem.Problem, pop: int, repeats: int = REPEATS, log: Callable[[str], None] = lambda s: None
+) -> dict:
     """The same population on the C engine (`mujoco.rollout`, all cores)."""
     x = np.asarray(_pop(jax.random.PRNGKey(pop), prob, pop))
     c = controls.unravel(prob.objective.controls, x)
@@ -98,9 +101,10 @@ def native_eval(prob: problem.Problem, pop: int, repeats: int = REPEATS) -> dict
     threads, stop = os.cpu_count() or 1, cfg.sim.stop_at_impact
     native.population_rollout(built, cfg, few, 5, threads)  # warm the pool
     ran = []
-    timed = _times(
-        lambda: ran.append(native.population_rollout(built, cfg, c, n_steps, threads, stop)[1]), repeats
-    )
+    with runtime.heartbeat(log, f"timing the C engine at P={pop} ({repeats} runs)"):
+        timed = _times(
+            lambda: ran.append(native.population_rollout(built, cfg, c, n_steps, threads, stop)[1]), repeats
+        )
     sec = timed["seconds"]
     return {
         "steps_run": ran[-1],
@@ -283,7 +287,7 @@ def run_bench(
         res["mjx"].append(mjx_eval(prob, p, log=log))
         log(_line("mjx", res["mjx"][-1]))
         if native_max is None or p <= native_max:
-            res["native"].append(native_eval(prob, p))
+            res["native"].append(native_eval(prob, p, log=log))
             log(_line("native", res["native"][-1]))
     res["native_single_thread_c_step"] = native_single(prob, 20000)
     res["ga_overhead"] = ga_overhead(prob, pops[-1])
