@@ -30,6 +30,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from swing_mjx import rundir
+
 ROOT = Path(__file__).resolve().parents[1]
 BEGIN, END = "<!-- results table: scripts/results.py table -->", "<!-- end of the results table -->"
 
@@ -83,15 +85,11 @@ def _is_sweep(s: Study) -> bool:
 
 def finished(s: Study, out: Path) -> bool:
     """Whether the study's run directory holds its result, the file it writes last."""
-    from swing_mjx import rundir
-
     return (out / (rundir.SWEEP if _is_sweep(s) else rundir.BEST)).is_file()
 
 
 def command(s: Study, out: Path, quick: bool) -> list[str]:
     """The study's swing-mjx command into `out`: continued where it stopped, at a tiny budget with `quick`."""
-    from swing_mjx import rundir
-
     if _is_sweep(s):
         again = ["--resume"] if (out / rundir.CONFIG).is_file() else []
         return [*s.argv, "--out", str(out), *again, *(["--quick"] if quick else [])]
@@ -152,8 +150,6 @@ def run(out: Path, names: list[str], quick: bool) -> int:
 
 def _provenance(d: Path, result: Path) -> dict:
     """The date, commit and CPU of the run's first start, and the time to its result file."""
-    from swing_mjx import rundir
-
     p = json.loads((d / rundir.PROVENANCE).read_text())["runs"]
     start = datetime.datetime.fromisoformat(p[0]["date"])
     end = datetime.datetime.fromtimestamp(result.stat().st_mtime, datetime.UTC)
@@ -169,12 +165,12 @@ def _provenance(d: Path, result: Path) -> dict:
 
 def summary(s: Study, d: Path) -> dict | None:
     """One study's numbers from its run directory, None where it has not finished."""
-    from swing_mjx import rundir
-
     if not finished(s, d):
         return None
     if _is_sweep(s):
-        rows = [r for r in _sweep_rows(d / rundir.SWEEP)]
+        from swing_mjx.studies.sweeps import table as sweep_table  # matplotlib and JAX: only here
+
+        rows = sweep_table.read_csv(d / rundir.SWEEP)
         fit = [float(r["fitness"]) for r in rows]
         cell = f"{len(rows)} points: fitness {min(fit):.2f} to {max(fit):.2f}"
         return {"study": s.name, "what": s.what, "result": cell, **_provenance(d, d / rundir.SWEEP)}
@@ -191,13 +187,6 @@ def summary(s: Study, d: Path) -> dict | None:
         )
     cell += f"; {rep.get('checks_passed', '-')} checks"
     return {"study": s.name, "what": s.what, "result": cell, **_provenance(d, d / rundir.BEST)}
-
-
-def _sweep_rows(path: Path) -> list[dict]:
-    import csv
-
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
 
 
 def render(summaries: list[dict]) -> str:

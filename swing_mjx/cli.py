@@ -25,8 +25,7 @@ DESCRIPTION = (
 )
 
 
-def _log(s: str) -> None:
-    print(s, file=sys.stderr, flush=True)
+_log = runtime.say
 
 
 def _version() -> str:

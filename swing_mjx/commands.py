@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,9 +11,7 @@ from .measures import objectives
 from .outputs import analysis, export, pages, plots, report, swingfiles
 from .search import checkpoints, problem
 
-
-def _log(s: str) -> None:
-    print(s, file=sys.stderr, flush=True)
+_log = runtime.say
 
 
 def simulate_one(cfg: config.Config, out: Path | None, as_json: bool, argv: list[str] | None = None) -> int:

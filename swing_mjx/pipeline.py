@@ -13,7 +13,6 @@ overwritten (`resume` continues one from its checkpoint), `best.json` written la
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -45,10 +44,6 @@ class RunResult:
         return dict(self.result["variables"])
 
 
-def _stderr(s: str) -> None:
-    print(s, file=sys.stderr, flush=True)
-
-
 def optimise(
     cfg: config.Config,
     out: Path | str | None = None,
@@ -62,16 +57,16 @@ def optimise(
     caller holds `out`'s lock already (the CLI). Returns None in every process of a distributed
     run but the first, which reports and writes. Raises runtime.Interrupted (SIGTERM or SIGINT,
     checkpointed) and rundir.WriteError (a write failed, what was written before intact)."""
-    log = log or _stderr
+    log = log or runtime.say
     out = None if out is None else Path(out)
     writer = distributed.writer()
-    lock = None
+    lock, toml = None, config.to_toml(cfg)
     if out is not None and writer and not claimed:
         need = checkpoints.CHECKPOINT if resume else None
-        lock = rundir.claim(out, resume, False, need, config.to_toml(cfg))
+        lock = rundir.claim(out, resume, False, need, toml)
     try:
         if out is not None and writer:
-            rundir.RunDir(out).config.write_text(config.to_toml(cfg))
+            rundir.RunDir(out).config.write_text(toml)
             rundir.record(out, cfg, argv)
         log("building the model ...")
         prob = problem.make_problem(cfg)

@@ -9,11 +9,17 @@ from __future__ import annotations
 
 import os
 import signal
+import sys
 import threading
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
+
+
+def say(line: str) -> None:
+    """A progress or error line to stderr at once (stdout holds the results)."""
+    print(line, file=sys.stderr, flush=True)
 
 
 def host_devices() -> None:

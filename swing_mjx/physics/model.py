@@ -30,6 +30,10 @@ def _quat(r: np.ndarray) -> np.ndarray:
     return q
 
 
+# `sim.integrator` as MJCF's <option integrator> names it (MuJoCo's enum: mjINT_ and its upper case)
+MJCF_INTEGRATORS = {"euler": "Euler", "rk4": "RK4", "implicitfast": "implicitfast"}
+
+
 @dataclass(frozen=True)
 class Built:
     """A compiled model plus what the outcome measures need (all SI, body frames)."""
@@ -69,7 +73,7 @@ def mjcf(cfg: config.Config, geo: geometry.Geometry, rigid: bool) -> str:
     cp, cq = rel(arm_rot, geo.shoulder, club_rot, geo.wrist)
     sz_local = arm_rot.T @ geo.sz
     sim = cfg.sim
-    integ = {"euler": "Euler", "rk4": "RK4", "implicitfast": "implicitfast"}[sim.integrator]
+    integ = MJCF_INTEGRATORS[sim.integrator]
 
     return f"""<mujoco model="swing_mjx">
   <compiler angle="radian" autolimits="true"/>

@@ -25,12 +25,6 @@ from .. import config
 from ..names import PAPER_OFFSET
 from . import controls, model, muscles, outcomes, simulate
 
-INTEGRATORS = {
-    "euler": mujoco.mjtIntegrator.mjINT_EULER,
-    "rk4": mujoco.mjtIntegrator.mjINT_RK4,
-    "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
-}
-
 _quiet = [False]  # `diverges` reads the instability itself; its caller says it in one line
 _said: set[str] = set()  # the kinds of warning this swing said already: an unstable one warns every step
 
@@ -234,7 +228,7 @@ def diverges(cfg: config.Config, integrator: str, dt: float) -> bool:
     built = model.build(cfg)
     m = copy.copy(built.mj)
     m.opt.timestep = dt
-    m.opt.integrator = INTEGRATORS[integrator]
+    m.opt.integrator = getattr(mujoco.mjtIntegrator, "mjINT_" + model.MJCF_INTEGRATORS[integrator].upper())
     genes = controls.from_config(controls.Timing, c.timing)
     _quiet[0] = True
     try:

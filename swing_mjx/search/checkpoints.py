@@ -182,8 +182,9 @@ def resume(path: Path, kern) -> tuple[Any, list[list[list[float]]]]:
     """The kernel's state, placed, and each search's history from the checkpoint at `path`."""
     if kern.points is None:
         state, hist = load(path, kern.prob.cfg, kern.strategy)
-        return placed(kern, state), [hist]
-    state, hists = load_group(path, kern)
+        hists = [hist]
+    else:
+        state, hists = load_group(path, kern)
     return placed(kern, state), hists
 
 

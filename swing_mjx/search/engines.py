@@ -46,6 +46,10 @@ def _mjx(prob: problem.Problem, points) -> Callable:
 def _native(prob: problem.Problem, points) -> Callable:
     if points is None:
         return lambda x, _live: native_search.evaluate(prob, x)
+    if len(points.problems) != len(points):
+        raise ValueError(
+            f"a group on the C engine needs each point's problem: {len(points.problems)} for {len(points)}"
+        )
     return lambda x, live: native_search.evaluate_points(points.problems, x, live)
 
 

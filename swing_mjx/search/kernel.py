@@ -65,6 +65,10 @@ class Kernel:
         hits = np.asarray(self.fired(state)).reshape(-1, len(self.strategy.tests))
         return [self.strategy.tests[int(np.argmax(h))] if h.any() else None for h in hits]
 
+    def state_of(self, state, i: int):
+        """Search `i`'s own state: the state itself for one search, its point's slice for a group."""
+        return state if self.points is None else _row(state, i)
+
     def fresh(self):
         """A fresh state's fields (shapes and dtypes) for one search of this problem."""
         return self.strategy.abstract_state(self.prob.cfg.optimiser, len(self.prob.lo))
@@ -113,8 +117,8 @@ def build(prob: problem.Problem, points: Points | None = None, engine: str | Non
 
 
 class _One:
-    """One search's strategy steps, jitted (`tell_fn`: the tell unjitted, for a compiled step that
-    holds the evaluation too)."""
+    """One search's strategy steps, jitted (`tell`: the tell unjitted, for a compiled step that holds
+    the evaluation too)."""
 
     def __init__(self, strat: strategies.Strategy, gp, pop: int, rep):
         self.strat, self.gp = strat, gp

@@ -116,38 +116,35 @@ def lowered(sim: config.Sim, pop: int, devices: int = 0) -> bool:
     return lowering.lowering_enabled() and per_device >= LOWERING_MIN_PER_DEVICE
 
 
-def batch_evaluate(prob: Problem, pop: int, devices: int = 0) -> Callable:
-    """`evaluate` of `prob` as a function of (x, base) for `pop` members: the population sharded
-    over the host's devices where it divides evenly, through the CPU lowering where it is on, each
-    member's scores the mean over the timing perturbations where `optimiser.timing_jitter_ms` is on
-    (jitter.py: `pop` times their number are simulated). Callers jit it."""
-    simulated = pop * jitter.copies(prob)
+def _sharded(prob: Problem, each: Callable, simulated: int, devices: int) -> Callable:
+    """`each(x, base)` (`evaluate` or `evaluate_members`) with its members sharded over the host's
+    devices where they divide evenly, through the CPU lowering where it is on for `simulated`
+    swings, each member's scores the mean over the timing perturbations (jitter.py)."""
 
     def scored(x, base):
         s = population_sharding(x.shape[0], devices)
         if s is not None:
             x = jax.lax.with_sharding_constraint(x, s)
-        return evaluate(prob, x, base)
+        return each(prob, x, base)
 
     once = lowering.rewrite(scored) if lowered(prob.cfg.sim, simulated, devices) else scored
     return jitter.wrap(prob, once)
+
+
+def batch_evaluate(prob: Problem, pop: int, devices: int = 0) -> Callable:
+    """`evaluate` of `prob` as a function of (x, base) for `pop` members: the population sharded
+    over the host's devices where it divides evenly, through the CPU lowering where it is on, each
+    member's scores the mean over the timing perturbations where `optimiser.timing_jitter_ms` is on
+    (jitter.py: `pop` times their number are simulated). Callers jit it."""
+    return _sharded(prob, evaluate, pop * jitter.copies(prob), devices)
 
 
 def group_evaluate(prob: Problem, n_points: int, pop: int, devices: int = 0) -> Callable:
     """`evaluate` of a group's populations as a function of (x (R, P, n), base (Params with a
     leading R)): the R x P members flattened into one batch, each with its own point's Params,
     sharded and lowered as `batch_evaluate`'s population; (f, pen, gx) each (R, P). Callers jit it."""
-    members = n_points * pop
-    copies = jitter.copies(prob)  # each member's simulated swings
-
-    def scored(x, base):
-        s = population_sharding(x.shape[0], devices)
-        if s is not None:
-            x = jax.lax.with_sharding_constraint(x, s)
-        return evaluate_members(prob, x, base)
-
-    lower = lowered(prob.cfg.sim, members * copies, devices)
-    each = jitter.wrap(prob, lowering.rewrite(scored) if lower else scored)
+    members, copies = n_points * pop, jitter.copies(prob)  # each member's simulated swings
+    each = _sharded(prob, evaluate_members, members * copies, devices)
 
     def group(x, base):
         flat = x.reshape(members, x.shape[-1])

@@ -12,7 +12,6 @@ A group ends when every one of its searches has stopped; a stopped one is frozen
 from __future__ import annotations
 
 import dataclasses
-import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -91,8 +90,8 @@ def _start(kern: kernel.Kernel, ckpt: Path | None, log: Callable[[str], None]) -
         return None, [[] for _ in range(n)], [None] * n, 0
     gens = int(kern.prob.cfg.optimiser.generations)
     state, hists = checkpoints.resume(ckpt, kern)
-    log(f"resuming from {ckpt} at generation {max(len(h) for h in hists)}")
     g0 = max(len(h) for h in hists)
+    log(f"resuming from {ckpt} at generation {g0}")
     done = stopping.stopped_by(kern, state, hists)
     if g0 > gens:
         log(f"the checkpoint has run all {gens} generations: nothing left to run")
@@ -200,7 +199,7 @@ def search(
     ends the run after the generation in hand, checkpointed, with `runtime.Interrupted`; in a
     distributed run every process stops after the same generation when any of them got the signal.
     """
-    log = log or (lambda s: print(s, file=sys.stderr, flush=True))
+    log = log or runtime.say
     prob = kern.prob
     if base is None:
         base = prob.default_params if kern.points is None else kern.points.bases
@@ -222,7 +221,7 @@ def search(
 
 
 def _result(lp: _Loop, state, i: int) -> SearchResult:
-    one = state if lp.kern.points is None else jax.tree_util.tree_map(lambda a: a[i], state)
+    one = lp.kern.state_of(state, i)
     return SearchResult(
         best_x=np.asarray(one.best_x),
         best_f=float(one.best_f),
