@@ -44,8 +44,8 @@ with contextlib.redirect_stdout(sys.stderr):
     import jax.numpy as jnp
 
     from swing_mjx import config
+    from swing_mjx.evaluation import analysis
     from swing_mjx.measures import checks, contributions
-    from swing_mjx.outputs import analysis
     from swing_mjx.physics import controls, model
     from swing_mjx.search import cmaes, problem
     from swing_mjx.studies import best_known
@@ -68,9 +68,9 @@ def member(x: np.ndarray) -> tuple[float, dict, int]:
     """(fitness, each check's result, checks passed) of one gene vector at the workers' step."""
     prob, rcfg, rb = _W["prob"], _W["rcfg"], _W["rb"]
     genes = controls.unravel(prob.objective.controls, np.asarray(x))
-    rep, f, (rows, qpos, qvel) = analysis.native_swing(prob, genes, rcfg, rb)  # as a report's swing
-    rep.update(contributions.report(rb, rows, qpos, qvel, rep["impact_time_s"]))
-    res = checks.report(rb, rows, qpos, qvel, rep, np.asarray(genes.onset))["checks"]
+    rep, f, traj = analysis.native_swing(prob, genes, rcfg, rb)  # as a report's swing
+    rep.update(contributions.report(traj))
+    res = checks.report(traj, rep, np.asarray(genes.onset))["checks"]
     return float(f), res, sum(c["pass"] for c in res.values())
 
 

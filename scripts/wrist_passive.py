@@ -22,8 +22,8 @@ import mujoco
 import numpy as np
 
 from swing_mjx import config, runtime
+from swing_mjx.evaluation import analysis
 from swing_mjx.names import PAPER_OFFSET
-from swing_mjx.outputs import analysis
 from swing_mjx.physics import controls, native
 from swing_mjx.search import problem
 

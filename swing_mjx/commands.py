@@ -7,8 +7,9 @@ from pathlib import Path
 import numpy as np
 
 from . import config, distributed, rundir, runtime
+from .evaluation import analysis
 from .measures import objectives
-from .outputs import analysis, export, pages, plots, report, swingfiles
+from .outputs import export, pages, plots, report, swingfiles
 from .search import checkpoints, problem
 
 _log = runtime.say

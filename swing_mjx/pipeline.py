@@ -20,7 +20,9 @@ from pathlib import Path
 import numpy as np
 
 from . import config, distributed, rundir, runtime
-from .outputs import analysis, pages, plots, report, swingfiles
+from .evaluation import analysis
+from .measures.trajectory import Trajectory
+from .outputs import pages, plots, report, swingfiles
 from .search import checkpoints, problem, restarts, run
 from .studies import best_known
 
@@ -117,7 +119,12 @@ def _polish(prob: problem.Problem, best: np.ndarray, log: Callable[[str], None])
 
 
 def _save_optimum(
-    out: Path, prob: problem.Problem, res: run.SearchResult, result: dict, traj, log: Callable[[str], None]
+    out: Path,
+    prob: problem.Problem,
+    res: run.SearchResult,
+    result: dict,
+    traj: Trajectory,
+    log: Callable[[str], None],
 ) -> None:
     """The run's files, its result last: a directory without it is not a finished run."""
     rd = rundir.RunDir(out)
@@ -127,7 +134,7 @@ def _save_optimum(
     swingfiles.write_swing(out, prob, traj, result["report"])
     plots.convergence(res.history, out, prob.objective.unit)
     if prob.golfer is not None:
-        plots.golfer_fit(prob.golfer, traj[0], out)
+        plots.golfer_fit(prob.golfer, traj.rows, out)
     pages.run_page(out, result, "optimise")
     report.save_json(rd.best, result)
     log(

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from swing_mjx import cli, config, runtime
+from swing_mjx.evaluation import summary
 from swing_mjx.measures import kinematics, objectives
 from swing_mjx.outputs import report
 from swing_mjx.physics.simulate import COL, NS, Summary
@@ -32,7 +33,7 @@ def test_a_diverging_search_is_said_with_its_key(capsys):
     r = json.loads(out)
     assert rc == 0 and r["status"] == "impact"
     assert r["search"]["status"] == "diverged" and r["search"]["dt_s"] == 0.02
-    assert report.headline(r).startswith("WARNING: the search's swing (rk4, dt 20 ms) diverged: make sim.dt")
+    assert summary.headline(r).startswith("WARNING: the search's swing (rk4, dt 20 ms) diverged: make sim.dt")
 
 
 def test_the_search_line_says_how_far_a_search_swing_missed():
@@ -53,8 +54,8 @@ def test_a_diverging_report_keeps_stdout_json_and_the_cwd_clean(capsys, tmp_path
     assert rc == 0 and r["status"] == "diverged" and r["search"]["status"] in ("impact", "miss")
     assert "MuJoCo warning: Nan, Inf or huge value in QACC" in err and "QACC" not in out
     assert err.count("MuJoCo warning") == 1  # once, not once a step
-    assert "sim.report_dt" in report.headline(r) and "sim.dt " not in report.headline(r)
-    assert r["headline"] == report.headline(r)  # the JSON carries the text's hint itself
+    assert "sim.report_dt" in summary.headline(r) and "sim.dt " not in summary.headline(r)
+    assert r["headline"] == summary.headline(r)  # the JSON carries the text's hint itself
     assert list(tmp_path.iterdir()) == []  # no MUJOCO_LOG.TXT
 
 
@@ -96,7 +97,7 @@ def test_no_impact_says_how_close_the_clubhead_came_and_the_penalty_grades(capsy
     assert r["penalties"]["no_impact"] == pytest.approx(
         pen.no_impact + pen.miss_per_m * r["short_of_ball_m"], rel=1e-5
     )
-    assert f"within {r['short_of_ball_m']:.3f} m of the ball" in report.headline(r)
+    assert f"within {r['short_of_ball_m']:.3f} m of the ball" in summary.headline(r)
 
 
 def _summary(impact: bool) -> Summary:
@@ -126,14 +127,14 @@ def _summary(impact: bool) -> Summary:
 @pytest.mark.parametrize("impact", [False, True])
 def test_validate_reports_rmse_and_fitness_without_speed_penalties(impact):
     ball = jnp.asarray([0.0, -1.0, 0.03])
-    rep, f = report.summary_report(objectives.VALIDATE, config.Penalty(), _summary(impact), ball)
+    rep, f = summary.summary_report(objectives.VALIDATE, config.Penalty(), _summary(impact), ball)
     text = report.format_report(rep)
     assert "RMSE to the golfer torso 2.00  arm 1.00  club 3.00 deg" in text
     assert f"fitness {f:.2f} -RMSE deg (the report's swing" in text and f == pytest.approx(
         -np.sqrt(14 / 3), rel=1e-6
     )
     assert "penalties" not in text and "penalties" not in rep  # the -RMSE fitness has none
-    speed, _ = report.summary_report(objectives.SPEED, config.Penalty(), _summary(True), ball)
+    speed, _ = summary.summary_report(objectives.SPEED, config.Penalty(), _summary(True), ball)
     assert speed["penalties"]["face"] == pytest.approx(7.0)
 
 

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from swing_mjx import config
+from swing_mjx.evaluation import summary
 from swing_mjx.measures import objectives
-from swing_mjx.outputs import report
 from swing_mjx.physics import controls, simulate
 from swing_mjx.physics.simulate import COL
 from swing_mjx.search import problem
@@ -117,10 +117,11 @@ def test_a_run_directorys_file_names_are_spelled_once():
 
 
 def test_the_package_shows_its_layers_as_folders():
-    """The model and simulation, the measures, the search, the outputs and the studies each a
-    subpackage; at most 12 modules at the top (the app: cli, commands, and what every layer shares)."""
+    """The model and simulation, the measures, the search, the evaluation, the outputs and the
+    studies each a subpackage; at most 12 modules at the top (the app: cli, commands, and what
+    every layer shares)."""
     layers = {d.name for d in PKG.iterdir() if (d / "__init__.py").is_file()}
-    assert {"physics", "measures", "search", "outputs", "studies"} <= layers
+    assert set(LAYER_ORDER) <= layers
     top = sorted(p.name for p in PKG.glob("*.py"))
     assert len(top) <= 12, top
 
@@ -172,13 +173,14 @@ def test_a_third_objective_is_one_registry_entry(total_speed, su):
     prob = problem.make_problem(cfg, su)
     assert prob.objective is total_speed and prob.names == controls.names(controls.Timing)
     x = controls.ravel(controls.from_config(controls.Timing, cfg.timing), xp=np)
-    _, rep, f = report.evaluate_member(prob, x)
+    _, rep, f = summary.evaluate_member(prob, x)
     speed = rep["clubhead_speed_mps"] - sum(rep["penalties"].values())
     assert f == pytest.approx(speed, abs=1e-3) and rep["objective"] == "total_speed"
     assert f > rep["clubhead_velocity_mps"][0] - sum(rep["penalties"].values())  # not Gx
 
 
-LAYER_ORDER = ["physics", "measures", "search", "outputs", "studies"]  # each imports only those before it
+# each imports only those before it
+LAYER_ORDER = ["physics", "measures", "search", "evaluation", "outputs", "studies"]
 APP = {"cli", "commands", "pipeline", "__main__"}  # the app: the pipeline and the commands
 
 
@@ -187,6 +189,18 @@ def _layer(module: str) -> int:
     if head in APP:
         return len(LAYER_ORDER)
     return LAYER_ORDER.index(head) if head in LAYER_ORDER else -1  # the shared top: config, rundir, ...
+
+
+def test_the_outputs_only_write():
+    """The outputs turn results into files and text: none simulates, searches or scores a swing
+    (the evaluation layer does), so the report's cost is all in evaluation/."""
+    runs = {"physics.native", "search.native_search", "search.run", "search.kernel"}
+    runs |= {"evaluation.analysis", "evaluation.repeatability"}
+    deps = {d for m, ds in _package_imports().items() if m.startswith("outputs.") for d in ds}
+    assert not deps & runs, deps & runs
+    calls = ("native.trajectory", "summary_jit", "evaluate_member", "evaluate_each", ".analyse(")
+    for p in (PKG / "outputs").glob("*.py"):
+        assert not [c for c in calls if c in p.read_text()], p.name
 
 
 def test_no_layer_imports_one_above_it():

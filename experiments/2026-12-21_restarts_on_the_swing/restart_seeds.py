@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from swing_mjx import config
-from swing_mjx.outputs import analysis
+from swing_mjx.evaluation import analysis
 from swing_mjx.search import problem, run
 
 BASE = [

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from swing_mjx import config
-from swing_mjx.outputs import analysis
+from swing_mjx.evaluation import analysis
 from swing_mjx.search import native_search, polish, problem
 from swing_mjx.studies import best_known
 

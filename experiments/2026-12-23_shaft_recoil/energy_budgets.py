@@ -21,8 +21,8 @@ import mujoco
 import numpy as np
 
 from swing_mjx import config
+from swing_mjx.evaluation import analysis
 from swing_mjx.measures import contributions
-from swing_mjx.outputs import analysis
 from swing_mjx.physics import model
 from swing_mjx.search import problem
 
@@ -49,10 +49,10 @@ def _report_model(prob: problem.Problem) -> model.Built:
     )
 
 
-def head_arc(built: model.Built, traj: tuple, t_impact: float) -> list[dict]:
+def head_arc(built: model.Built, traj, t_impact: float) -> list[dict]:
     """The clubhead point's position, velocity and path angle (deg) every ARC_S around impact, on
     the report's model `built`."""
-    rows, qpos, qvel = traj
+    rows, qpos, qvel = traj.rows, traj.qpos, traj.qvel
     d = mujoco.MjData(built.mj)
     out = []
     for dt in np.arange(*ARC_S):
@@ -70,11 +70,11 @@ def head_arc(built: model.Built, traj: tuple, t_impact: float) -> list[dict]:
     return out
 
 
-def impact_columns(built: model.Built, traj: tuple, t_impact: float) -> dict:
+def impact_columns(built: model.Built, traj, t_impact: float) -> dict:
     """Each joint's column of the clubhead point's Jacobian at the step after impact (m/s per
     rad/s: where that joint alone would move the head) and the joint's speed then (rad/s), on the
     report's model `built`."""
-    rows, qpos, qvel = traj
+    rows, qpos, qvel = traj.rows, traj.qpos, traj.qvel
     m, d = built.mj, mujoco.MjData(built.mj)
     k, _ = contributions.bracket(rows[:, 0], t_impact)
     _, jac = contributions.head_jacobian(built, d, qpos[k])

@@ -21,7 +21,7 @@ import sys
 import numpy as np
 
 from swing_mjx import config
-from swing_mjx.outputs import analysis
+from swing_mjx.evaluation import analysis
 from swing_mjx.search import polish, problem
 
 

@@ -19,7 +19,7 @@ import json
 import numpy as np
 
 from swing_mjx import config
-from swing_mjx.outputs import analysis
+from swing_mjx.evaluation import analysis
 from swing_mjx.physics import controls
 from swing_mjx.search import problem
 

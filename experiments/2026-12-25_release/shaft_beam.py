@@ -33,7 +33,7 @@ import mujoco
 import numpy as np
 
 from swing_mjx import config
-from swing_mjx.outputs import analysis
+from swing_mjx.evaluation import analysis
 from swing_mjx.physics import club, controls, model, shaft
 from swing_mjx.physics.simulate import COL
 from swing_mjx.search import problem
@@ -293,7 +293,8 @@ def swing(cfg: config.Config, genes_file: str | None):
     genes = controls.unravel(prob.objective.controls, member)
     rcfg = config.merge(cfg, {"sim": {"integrator": cfg.sim.report_integrator, "dt": cfg.sim.report_dt}})
     built = model.build(rcfg)
-    rep, _, (rows, qpos, qvel) = analysis.native_swing(prob, genes, rcfg, built)
+    rep, _, traj = analysis.native_swing(prob, genes, rcfg, built)
+    rows, qpos, qvel = traj.rows, traj.qpos, traj.qvel
     if rep["impact_time_s"] is None:
         raise SystemExit(f"the swing has no impact ({rep['status']}): nothing to replay")
     return built, rows, qpos, qvel, float(rep["impact_time_s"])

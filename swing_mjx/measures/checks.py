@@ -25,6 +25,7 @@ from ..names import JOINTS
 from ..physics import model
 from ..physics.simulate import COL
 from . import posture
+from .trajectory import Trajectory
 
 NAN = float("nan")
 BUMP_WINDOW_S = 0.04  # the toe-up bump is looked for this long after M_Wrist's onset
@@ -359,14 +360,13 @@ def evaluate(swing: Swing | None) -> dict[str, dict]:
     return out
 
 
-def report(
-    built: model.Built, rows: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, rep: dict, onset: np.ndarray
-) -> dict:
-    """`checks` (every check) and `checks_passed` ("k/n") for a swing report."""
+def report(traj: Trajectory, rep: dict, onset: np.ndarray) -> dict:
+    """`checks` (every check) and `checks_passed` ("k/n") for a swing report (`rep`: its impact
+    values, peaks, penalties and speed split; `onset`: the generators' onsets, s)."""
     sw = None
     if rep.get("impact"):
-        roll = club_roll_deg(built, qpos, qvel, rows[:, COL["t"]], rep["impact_time_s"])
-        sw = swing_of(rows, rep, onset, roll)
+        roll = club_roll_deg(traj.built, traj.qpos, traj.qvel, traj.times, rep["impact_time_s"])
+        sw = swing_of(traj.rows, rep, onset, roll)
     res = evaluate(sw)
     return {"checks": res, "checks_passed": f"{sum(c['pass'] for c in res.values())}/{len(res)}"}
 

@@ -22,6 +22,7 @@ import numpy as np
 from ..names import JOINTS
 from ..physics import model
 from ..physics.simulate import COL
+from .trajectory import Trajectory
 
 SOURCES = ("torso", "shoulder", "arm", "wrist", "shaft")
 
@@ -104,12 +105,11 @@ def generator_peaks(rows: np.ndarray, t_impact: float | None) -> tuple[np.ndarra
     return t[use][k], qd[k, np.arange(len(JOINTS))]
 
 
-def report(
-    built: model.Built, rows: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, t_impact: float | None
-) -> dict:
+def report(traj: Trajectory) -> dict:
     """`velocity_contribution_mps` (per source `[x, y, z]`, null without impact), `kick_mps` (the
     lead/lag deflection's rate at impact, null without impact), `generator_work_j` and the time and joint speed of each generator's peak (per generator), and
     the `address` the geometry implies, for a swing report."""
+    built, rows, t_impact = traj.built, traj.rows, traj.t_impact
     dt = float(built.mj.opt.timestep)
     work = generator_work(rows, t_impact, dt)
     when, speed = generator_peaks(rows, t_impact)
@@ -122,7 +122,7 @@ def report(
     if t_impact is None:
         out["velocity_contribution_mps"] = out["kick_mps"] = None
         return out
-    split = velocity_split(built, qpos, qvel, rows[:, COL["t"]], t_impact)
+    split = velocity_split(built, traj.qpos, traj.qvel, traj.times, t_impact)
     out["velocity_contribution_mps"] = {s: [float(x) for x in v] for s, v in zip(SOURCES, split)}
     out["kick_mps"] = kick(rows, t_impact)
     return out

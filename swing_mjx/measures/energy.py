@@ -22,9 +22,9 @@ import numpy as np
 
 from .. import config
 from ..names import JOINTS
-from ..physics import model
 from ..physics.simulate import COL
 from . import contributions, loads
+from .trajectory import Trajectory
 
 PARTS = {  # where the kinetic energy sits, by the paper's segments
     "torso": ("torso",),
@@ -86,15 +86,13 @@ def _at(series: np.ndarray, k: int, alpha: float) -> float:
     return float(series[k - 1] + alpha * (series[k] - series[k - 1]))
 
 
-def budget(
-    built: model.Built, passive: config.Passive, rows, qpos, qvel, t_impact: float | None
-) -> dict | None:
+def budget(traj: Trajectory, passive: config.Passive) -> dict | None:
     """The energy budget from the top to impact (None without one): `start_j`, `work_j`,
     `kinetic_at_impact_j` by PARTS, the shaft's strain at impact and at its peak before it, and
     `closure_j`."""
-    if t_impact is None:
+    if traj.t_impact is None:
         return None
-    m = built.mj
+    m, rows, qpos, qvel, t_impact = traj.built.mj, traj.rows, traj.qpos, traj.qvel, traj.t_impact
     t = rows[:, COL["t"]]
     k, alpha = contributions.bracket(t, t_impact)
     e, w = (

@@ -33,6 +33,7 @@ from .. import config
 from ..names import JOINTS, PAPER_OFFSET
 from ..physics import model, muscles
 from ..physics.simulate import COL
+from .trajectory import Trajectory
 
 COMPONENTS = (
     "pull_n",
@@ -104,21 +105,15 @@ def _summary(t: np.ndarray, series: np.ndarray, t_impact: float, toe: np.ndarray
     return out
 
 
-def report(
-    built: model.Built,
-    passive: config.Passive,
-    rows: np.ndarray,
-    qpos: np.ndarray,
-    qvel: np.ndarray,
-    t_impact: float | None,
-) -> dict:
+def report(traj: Trajectory, passive: config.Passive) -> dict:
     """`grip_load` for a swing report (module docstring): each component's peak, its time and its
     value at impact and at the largest toe-up, from the top to impact (null without an impact)."""
+    rows, t_impact = traj.rows, traj.t_impact
     if t_impact is None:
         return {"grip_load": None}
-    t = rows[:, COL["t"]]
+    t = traj.times
     n = min(int(np.searchsorted(t, t_impact, side="right")) + 1, len(t))
-    series = grip_series(built, rows[:n], qpos[:n], qvel[:n], passive)
+    series = grip_series(traj.built, rows[:n], traj.qpos[:n], traj.qvel[:n], passive)
     return {"grip_load": _summary(t[:n], series, t_impact, rows[:n, COL["toe"]])}
 
 

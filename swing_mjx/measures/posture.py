@@ -27,6 +27,7 @@ import numpy as np
 from ..physics import model
 from ..physics.simulate import COL
 from .contributions import bracket
+from .trajectory import Trajectory
 
 # A driver's address and impact for the paper's 1.83 m golfer (docs/checks.md): not the paper's
 # checks, so not counted in `checks_passed`.
@@ -105,10 +106,10 @@ def within(values: dict[str, float], ranges: dict[str, tuple[float, float]]) -> 
     return out
 
 
-def report(built: model.Built, rows: np.ndarray, qpos: np.ndarray, t_impact: float | None) -> dict[str, dict]:
+def report(traj: Trajectory) -> dict[str, dict]:
     """`posture` for a swing report: the address's and the impact's measures, each with its range
     and whether it lies inside (`impact` is null without an impact)."""
-    at_address = address(built)
+    at_address = address(traj.built)
     out: dict[str, dict | None] = {
         "address": {
             "values": at_address,
@@ -116,10 +117,10 @@ def report(built: model.Built, rows: np.ndarray, qpos: np.ndarray, t_impact: flo
             "pass": within(at_address, ADDRESS_RANGES),
         }
     }
-    if t_impact is None:
+    if traj.t_impact is None:
         out["impact"] = None
         return {"posture": out}
-    at_impact = impact(built, rows, qpos, t_impact)
+    at_impact = impact(traj.built, traj.rows, traj.qpos, traj.t_impact)
     out["impact"] = {"values": at_impact, "ranges": IMPACT_RANGES, "pass": within(at_impact, IMPACT_RANGES)}
     return {"posture": out}
 

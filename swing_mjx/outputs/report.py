@@ -1,9 +1,6 @@
-"""One swing's outcomes as a plain dict (the JSON the CLI prints), from a streamed Summary.
-
-Every report has a `status`: "impact" (the clubhead crossed the ball's plane toward the target
-within `miss_tolerance` of the ball), "miss" (it crossed, `miss_distance_m` away), "no_impact" (it
-never crossed; `short_of_ball_m`) or "diverged" (the simulation went non-finite: a smaller
-`sim.dt`). `to_json` writes strict JSON: non-finite numbers become null.
+"""One swing's report (evaluation/summary.py and evaluation/analysis.py make it) as text and as
+JSON, and an optimisation's result as text. `to_json` writes strict JSON: non-finite numbers
+become null.
 """
 
 from __future__ import annotations
@@ -13,80 +10,22 @@ import math
 from pathlib import Path
 from typing import Any
 
-import jax
-import jax.numpy as jnp
 import numpy as np
 
-from .. import config, rundir
+from .. import rundir
+from ..evaluation import summary
 from ..measures import checks, energy, loads, objectives, posture
-from ..names import JOINTS
-from ..physics import model, simulate
-from ..physics.simulate import COL, Summary
-from ..search import problem
-from . import repeatability
-
-STATUSES = ("impact", "miss", "no_impact", "diverged")
+from ..physics import model
 
 
-def status(summary: Summary, ball: np.ndarray | None, miss_tolerance: float) -> dict:
-    """The swing's status and, where it applies, how far it missed or stayed short (m)."""
-    if not bool(summary.finite):
-        return {"status": "diverged"}
-    if not bool(summary.impact):
-        out: dict[str, Any] = {"status": "no_impact"}
-        if ball is not None:
-            out["short_of_ball_m"] = float(objectives.short_of_ball(summary, jnp.asarray(ball)))
-        return out
-    if ball is None:
-        return {"status": "impact"}
-    miss = float(objectives.miss_distance(summary, jnp.asarray(ball)))
-    return {"status": "impact" if miss <= miss_tolerance else "miss", "miss_distance_m": miss}
-
-
-def swing_report(
-    summary: Summary,
-    fitness: float | None = None,
-    penalties: dict | None = None,
-    ball: np.ndarray | None = None,
-    miss_tolerance: float = 0.03,
-) -> dict:
-    at = np.asarray(summary.at_impact, float)
-    hit = bool(summary.impact) and bool(summary.finite)
-
-    def v(k: str) -> float | None:
-        return float(at[COL[k]]) if hit else None
-
-    vel = [v("v_x"), v("v_y"), v("v_z")]
-    out = {
-        **status(summary, ball, miss_tolerance),
-        "impact": hit,
-        "finite": bool(summary.finite),
-        "impact_time_s": v("t"),
-        "clubhead_velocity_mps": vel,
-        "clubhead_speed_mps": float(np.linalg.norm(vel)) if hit else None,
-        "clubhead_point_at_impact_m": [v("rc_x"), v("rc_y"), v("rc_z")],
-        "q_at_impact_deg": {j: v(f"q_{j}") for j in JOINTS},
-        "peak_torque_nm": {j: float(x) for j, x in zip(JOINTS, np.asarray(summary.torque_peak))},
-        "q_min_deg": {j: float(x) for j, x in zip(JOINTS, np.asarray(jnp.rad2deg(summary.q_min)))},
-        "q_max_deg": {j: float(x) for j, x in zip(JOINTS, np.asarray(jnp.rad2deg(summary.q_max)))},
-        "shaft_deflection_cm": {
-            "toe_max": 100 * float(summary.toe_max),
-            "toe_at_impact": 100 * v("toe") if hit else None,
-            "lead_lag_min": 100 * float(summary.lead_min),
-            "lead_at_impact": 100 * v("lead") if hit else None,
-        },
-        "swing_plane_deg": {"max": float(summary.plane_max), "at_impact": v("plane")},
-        "face_angle_deg": v("face"),
-        "dynamic_loft_deg": v("loft"),
-        "loft_change_deg": v("loft_change"),
-        "lie_change_deg": v("lie"),
-        "radial_wrist_force_at_impact_n": v("radial"),
-    }
-    if fitness is not None:
-        out["fitness"] = float(fitness)
-    if penalties is not None:
-        out["penalties"] = {k: float(x) for k, x in penalties.items()}
-    return out
+def sensitivity_line(sens: dict | None, unit: str) -> str | None:
+    """The text report's line, or None."""
+    if not sens:
+        return None
+    return (
+        f"timing sensitivity one gene moved {sens['shift_ms']:g} ms: worst loss {sens['worst_loss']:.2f} {unit} "
+        f"({sens['worst_gene']} {sens['worst_shift_ms']:+g} ms), median {sens['median_loss']:.2f}"
+    )
 
 
 def to_json(obj: Any, indent: int | None = None) -> str:
@@ -106,39 +45,6 @@ def to_json(obj: Any, indent: int | None = None) -> str:
     return json.dumps(clean(obj), indent=indent, allow_nan=False)
 
 
-def _with(r: dict) -> str:
-    sw = r.get("simulated_with")
-    return f", {_step(sw)}" if sw else ""
-
-
-def _step(block: dict) -> str:
-    return f"{block['integrator']}, dt {1000 * block['dt_s']:g} ms"
-
-
-def headline(rep: dict) -> str:
-    """One line on what happened at the ball (the report's swing; a diverged search says so first)."""
-    st = rep.get("status", "impact" if rep["impact"] else "no_impact")
-    search = rep.get("search")
-    lead = ""
-    if search and search["status"] == "diverged" and st != "diverged":
-        lead = f"WARNING: the search's swing ({_step(search)}) diverged: make sim.dt smaller. "
-    if st == "diverged":
-        sw = rep.get("simulated_with")
-        at = f" ({_step(sw)})" if sw else ""
-        return lead + f"diverged: the report's swing{at} went non-finite (try a smaller sim.report_dt)"
-    if st == "no_impact":
-        near = rep.get("short_of_ball_m")
-        far = f"; it came within {near:.3f} m of the ball" if near is not None else ""
-        return lead + f"no impact: the clubhead never crossed the ball's plane toward the target{far}"
-    t = rep["impact_time_s"]
-    if st == "miss":
-        return (
-            lead
-            + f"MISS: the clubhead crossed the ball's plane at {t:.3f} s, {rep['miss_distance_m']:.3f} m from the ball"
-        )
-    return lead + f"impact at {t:.3f} s"
-
-
 def search_line(rep: dict) -> str | None:
     """The search setting's status and fitness, where the report's swing was re-simulated."""
     search = rep.get("search")
@@ -149,7 +55,7 @@ def search_line(rep: dict) -> str | None:
     st = search["status"]
     if st == "miss" and search.get("miss_distance_m") is not None:
         st = f"miss by {100 * search['miss_distance_m']:.1f} cm"  # beyond penalty.miss_tolerance
-    return f"search's swing     {st} ({_step(search)}){fit}"
+    return f"search's swing     {st} ({summary.step_text(search)}){fit}"
 
 
 def _impact_lines(r: dict) -> list[str]:
@@ -247,7 +153,7 @@ def format_report(rep: dict) -> str:
     was one, the search's own swing, the address the geometry implies, where the speed came from,
     the golfer's posture and the grip's load, the RMSE to a golfer, the paper's checks, and the fitness (with the penalties of an objective
     that has them)."""
-    lines = [headline(rep)] + (_impact_lines(rep) if rep["impact"] else [])
+    lines = [summary.headline(rep)] + (_impact_lines(rep) if rep["impact"] else [])
     if search_line(rep):
         lines.append(search_line(rep))
     if rep.get("address"):
@@ -270,13 +176,11 @@ def format_report(rep: dict) -> str:
         lines += found if rep["impact"] else found[:1]  # without an impact, only the count
     if "fitness" in rep:
         unit = objectives.get(rep.get("objective", "speed")).unit
-        fit = f"fitness {rep['fitness']:.2f} {unit} (the report's swing{_with(rep)})"
+        fit = f"fitness {rep['fitness']:.2f} {unit} (the report's swing{summary.with_step(rep)})"
         if rep.get("penalties"):
             fit += "; penalties " + ", ".join(f"{k} {x:.2f}" for k, x in rep["penalties"].items())
         lines.append(fit)
-    sens = repeatability.format_line(
-        rep.get("timing_sensitivity"), objectives.get(rep.get("objective", "speed")).unit
-    )
+    sens = sensitivity_line(rep.get("timing_sensitivity"), objectives.get(rep.get("objective", "speed")).unit)
     if sens:
         lines.append(sens)
     return "\n".join(lines)
@@ -356,33 +260,3 @@ def format_result(result: dict) -> str:
 def save_json(path: Path, obj: dict) -> None:
     """`obj` as strict JSON at `path`, written atomically."""
     rundir.write_atomic(path, lambda tmp: tmp.write_text(to_json(obj, indent=2)))
-
-
-def summary_report(
-    obj: objectives.Objective,
-    pen: config.Penalty,
-    summary: simulate.Summary,
-    ball: jax.Array,
-    ball_cfg: config.Ball | None = None,
-) -> tuple[dict, float]:
-    """The report dict and the objective's fitness of one streamed summary (`ball_cfg`: the ball's
-    settings, for an objective of its flight)."""
-    f = float(objectives.score(obj, summary, ball, pen, ball_cfg))
-    pens = (
-        {k: float(v) for k, v in objectives.penalties(summary, ball, pen).items()} if obj.penalised else None
-    )
-    r = swing_report(summary, f, pens, np.asarray(ball), pen.miss_tolerance)
-    r["objective"] = obj.name
-    if obj.extra is not None:
-        r.update(obj.extra(summary, ball_cfg))
-    return r, f
-
-
-def evaluate_member(
-    prob: problem.Problem, genes: np.ndarray, base: simulate.Params | None = None
-) -> tuple[simulate.Summary, dict, float]:
-    """Full report of one member (its summary, report dict and fitness)."""
-    timing, p = problem.member(prob, jnp.asarray(genes), prob.default_params if base is None else base)
-    s = problem.summary_jit(prob.setup, timing, p, prob.ref)
-    r, f = summary_report(prob.objective, prob.cfg.penalty, s, simulate.ball_of(prob.setup, p), prob.cfg.ball)
-    return s, r, f

@@ -12,6 +12,7 @@ import numpy as np
 
 from .. import config, rundir
 from ..measures import loads
+from ..measures.trajectory import Trajectory
 from ..physics import outcomes, simulate
 from ..physics.ball import flight, impact
 from ..search import problem
@@ -30,14 +31,12 @@ def skeleton_points(built, qpos: np.ndarray) -> np.ndarray:
     return pts
 
 
-def write_swing(
-    out: Path, prob: problem.Problem, traj: tuple[np.ndarray, ...], rep: dict, name: str = ""
-) -> list[Path]:
+def write_swing(out: Path, prob: problem.Problem, traj: Trajectory, rep: dict, name: str = "") -> list[Path]:
     """One swing's files: trajectory (.npz, .csv with units, OpenSim .mot; the npz also holds the
     grip's load, measures/loads.py), the model (MJCF), figures 6-9, the grip's load beside fig. 9,
     the strobe and the speed-source figure."""
     out.mkdir(parents=True, exist_ok=True)
-    rows, qpos, qvel = traj
+    rows, qpos, qvel = traj.rows, traj.qpos, traj.qvel
     t_imp = rep["impact_time_s"]
     n = len(rows) if t_imp is None else int(np.searchsorted(rows[:, 0], t_imp)) + 1
     n = min(n, int(np.argmin(np.isfinite(rows).all(axis=1))) or n)  # a diverged swing: up to it

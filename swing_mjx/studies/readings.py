@@ -21,8 +21,9 @@ import jax.numpy as jnp
 import numpy as np
 
 from .. import config
+from ..evaluation import summary
 from ..measures import checks, contributions, posture
-from ..outputs import report
+from ..measures.trajectory import Trajectory
 from ..physics import controls, geometry, model, native, simulate
 from ..search import problem
 from .sweeps import search
@@ -137,12 +138,12 @@ def results(
     out = []
     for r, (c, b) in enumerate(zip(reading_cfgs, builts)):
         sr = jax.tree_util.tree_map(lambda a: a[r], s)
-        rep, f = report.summary_report(prob.objective, c.penalty, sr, jnp.asarray(b.ball), c.ball)
+        rep, f = summary.summary_report(prob.objective, c.penalty, sr, jnp.asarray(b.ball), c.ball)
         genes = controls.unravel(prob.objective.controls, np.asarray(best_x[r]))
-        rows, qpos, qvel = native.trajectory(b, c, genes, prob.setup.n_steps)
-        rep.update(contributions.report(b, rows, qpos, qvel, rep["impact_time_s"]))
-        rep.update(checks.report(b, rows, qpos, qvel, rep, np.asarray(genes.onset)))
-        rep.update(posture.report(b, rows, qpos, rep["impact_time_s"]))
+        traj = Trajectory(b, *native.trajectory(b, c, genes, prob.setup.n_steps), rep["impact_time_s"])
+        rep.update(contributions.report(traj))
+        rep.update(checks.report(traj, rep, np.asarray(genes.onset)))
+        rep.update(posture.report(traj))
         out.append({"variables": dict(zip(prob.names, map(float, best_x[r]))), "fitness": f, "report": rep})
     return out
 

@@ -5,6 +5,7 @@ import pytest
 
 from swing_mjx import config
 from swing_mjx.measures import contributions
+from swing_mjx.measures.trajectory import Trajectory
 from swing_mjx.names import JOINTS
 from swing_mjx.physics import controls, model, native, simulate
 from swing_mjx.physics.simulate import COL
@@ -70,7 +71,7 @@ def test_generator_peaks_by_hand():
 
 def test_report_without_impact_has_no_split(built, cfg):
     rows, qpos, qvel = _swing(built, cfg, 50)
-    r = contributions.report(built, rows, qpos, qvel, None)
+    r = contributions.report(Trajectory(built, rows, qpos, qvel, None))
     assert r["velocity_contribution_mps"] is None
     assert set(r["generator_work_j"]) == set(r["peak_torque_joint_speed_radps"]) == set(JOINTS)
 
@@ -93,7 +94,7 @@ def test_kick_is_the_lead_deflections_rate_at_impact():
 def test_the_report_carries_the_kick_and_a_rigid_club_has_none(built, cfg):
     rows, qpos, qvel = _swing(built, cfg)
     t_imp = float(rows[1200, COL["t"]])
-    rep = contributions.report(built, rows, qpos, qvel, t_imp)
+    rep = contributions.report(Trajectory(built, rows, qpos, qvel, t_imp))
     lead = rows[:, COL["lead"]]
     by_hand = (lead[1201] - lead[1199]) / (rows[1201, COL["t"]] - rows[1199, COL["t"]])
     assert rep["kick_mps"] == pytest.approx(by_hand, rel=1e-9)
@@ -101,7 +102,7 @@ def test_the_report_carries_the_kick_and_a_rigid_club_has_none(built, cfg):
     c = config.merge(cfg, {"shaft": {"flex": "rigid"}})
     b = model.build(c)
     rows, qpos, qvel = _swing(b, c, 600)
-    assert contributions.report(b, rows, qpos, qvel, float(rows[500, COL["t"]]))["kick_mps"] == pytest.approx(
-        0.0, abs=1e-9
-    )
-    assert contributions.report(b, rows, qpos, qvel, None)["kick_mps"] is None
+    assert contributions.report(Trajectory(b, rows, qpos, qvel, float(rows[500, COL["t"]])))[
+        "kick_mps"
+    ] == pytest.approx(0.0, abs=1e-9)
+    assert contributions.report(Trajectory(b, rows, qpos, qvel, None))["kick_mps"] is None

@@ -5,8 +5,9 @@ import mujoco
 import pytest
 
 from swing_mjx import config
+from swing_mjx.evaluation import analysis
 from swing_mjx.measures import energy
-from swing_mjx.outputs import analysis
+from swing_mjx.measures.trajectory import Trajectory
 from swing_mjx.physics import controls, model, native
 from swing_mjx.search import problem
 
@@ -14,11 +15,10 @@ STEP = {"sim": {"integrator": "rk4", "dt": 0.0005}}  # the search's step
 
 
 def _swing(cfg: config.Config):
-    """The config's own swing on the C engine: its model, impact time and (rows, qpos, qvel)."""
+    """The config's own swing on the C engine, as the report reads it."""
     prob = problem.make_problem(cfg)
     genes = controls.unravel(prob.objective.controls, analysis.config_member(prob))
-    rep, _, traj = analysis.native_swing(prob, genes, cfg, prob.setup.built)
-    return prob.setup.built, rep["impact_time_s"], traj
+    return analysis.native_swing(prob, genes, cfg, prob.setup.built)[2]
 
 
 def test_the_tops_spin_by_hand(built):
@@ -55,9 +55,9 @@ def test_the_budget_balances_on_a_whole_swing(flex):
     joint torque and every store is counted (measured: 0.0017 J at this step, the damping's
     trapezoid; 0.0003 J at the report's 0.2 ms). A rigid club stores and damps nothing."""
     cfg = config.merge(config.load("configs/paper.toml"), STEP | {"shaft": {"flex": flex}})
-    built, t_impact, (rows, qpos, qvel) = _swing(cfg)
-    assert t_impact is not None
-    b = energy.budget(built, cfg.passive, rows, qpos, qvel, t_impact)
+    traj = _swing(cfg)
+    assert traj.t_impact is not None
+    b = energy.budget(traj, cfg.passive)
     put_in = sum(b["work_j"].values())
     assert put_in > 100.0
     assert abs(b["closure_j"]) < 1e-2
@@ -71,7 +71,7 @@ def test_the_budget_balances_on_a_whole_swing(flex):
 
 def test_a_budget_without_impact_is_none(built, cfg):
     rows, qpos, qvel = native.trajectory(built, cfg, controls.from_config(controls.Timing, cfg.timing), 10)
-    assert energy.budget(built, cfg.passive, rows, qpos, qvel, None) is None
+    assert energy.budget(Trajectory(built, rows, qpos, qvel, None), cfg.passive) is None
 
 
 def test_the_text_line_names_what_went_where():

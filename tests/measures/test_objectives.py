@@ -132,9 +132,10 @@ def _at(**fields):
     ],
 )
 def test_report_status_names_what_happened_at_the_ball(kw, status, field, value):
+    from swing_mjx.evaluation import summary as swing_summary
     from swing_mjx.outputs import report
 
-    r = report.swing_report(summary(**kw), ball=np.asarray(BALL), miss_tolerance=PEN.miss_tolerance)
+    r = swing_summary.swing_report(summary(**kw), ball=np.asarray(BALL), miss_tolerance=PEN.miss_tolerance)
     assert r["status"] == status
     if field is not None:
         assert r[field] == pytest.approx(value, abs=1e-6)
@@ -158,10 +159,11 @@ def test_strict_json_turns_every_non_finite_number_into_null():
 
 
 def test_validation_result_reports_rmse_scales_and_fit():
+    from swing_mjx.evaluation import summary as swing_summary
     from swing_mjx.outputs import report
 
     s = summary(sse=jnp.asarray([4.0, 16.0, 36.0]) * 10, n_ref=10)
-    rep, f = report.summary_report(objectives.VALIDATE, PEN, s, BALL)
+    rep, f = swing_summary.summary_report(objectives.VALIDATE, PEN, s, BALL)
     result = {
         "report": rep,
         "variables": {"tm_scale": 0.981, "omega_scale": 1.004},

@@ -9,6 +9,7 @@ import pytest
 
 from swing_mjx import config
 from swing_mjx.measures import checks, loads, posture
+from swing_mjx.measures.trajectory import Trajectory
 from swing_mjx.outputs import report
 from swing_mjx.physics import controls, model, native
 from swing_mjx.physics.simulate import COL, COLUMNS
@@ -110,7 +111,9 @@ def test_cocked_for_lie_stands_the_club_at_its_lie(cfg):
 
 
 def test_posture_report_flags_what_lies_outside(built):
-    rep = posture.report(built, _rows([0.0, 1.0]), np.zeros((2, built.mj.nq)), None)["posture"]
+    rep = posture.report(Trajectory(built, _rows([0.0, 1.0]), np.zeros((2, built.mj.nq)), None, None))[
+        "posture"
+    ]
     assert rep["impact"] is None
     assert set(rep["address"]["values"]) == set(posture.ADDRESS_RANGES)
     measured = checks.address_measures({"posture": rep})
@@ -175,11 +178,11 @@ def test_the_couple_about_the_hinge_is_the_wrists_torque(built, cfg, swing):
 def test_grip_report_and_line(built, cfg, swing):
     rows, qpos, qvel = swing
     t_imp = float(rows[600, COL["t"]])
-    grip = loads.report(built, cfg.passive, rows, qpos, qvel, t_imp)["grip_load"]
+    grip = loads.report(Trajectory(built, rows, qpos, qvel, t_imp), cfg.passive)["grip_load"]
     assert set(loads.COMPONENTS) <= set(grip)
     assert all(grip[c]["peak_time_s"] <= t_imp + 1e-9 for c in loads.COMPONENTS)
     assert "pull" in loads.format_grip(grip)
-    assert loads.report(built, cfg.passive, rows, qpos, qvel, None) == {"grip_load": None}
+    assert loads.report(Trajectory(built, rows, qpos, qvel, None), cfg.passive) == {"grip_load": None}
 
 
 def test_the_default_stands_at_a_drivers_address(built, cfg):

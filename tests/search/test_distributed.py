@@ -12,7 +12,7 @@ import pytest
 from conftest import TINY
 
 from swing_mjx import cli, distributed
-from swing_mjx.outputs import report
+from swing_mjx.evaluation import summary
 
 SETS = sum([["--set", s] for s in TINY], [])
 
@@ -50,7 +50,7 @@ def test_two_processes_give_the_one_process_result(tiny_cli_run, tmp_path):
     for p, (_, err) in zip(procs, outs):
         assert p.returncode == 0, err[-2000:]
     a, b = (json.loads((d / "best.json").read_text()) for d in (one, two))
-    assert outs[0][0].splitlines()[0] == report.headline(b["report"])  # process 0 reports
+    assert outs[0][0].splitlines()[0] == summary.headline(b["report"])  # process 0 reports
     assert outs[1][0] == "" and "gen " not in outs[1][1]  # process 1 is quiet
     assert a["variables"] == b["variables"] and a["fitness"] == b["fitness"]
     assert a["report"] == b["report"]

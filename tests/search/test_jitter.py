@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from swing_mjx import cli, config
-from swing_mjx.outputs import analysis
+from swing_mjx.evaluation import analysis
 from swing_mjx.search import jitter, native_search, problem
 
 NAMES = ("onset_torso", "onset_arm", "duration_torso", "tm_scale")

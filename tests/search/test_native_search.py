@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from swing_mjx import config
+from swing_mjx.evaluation import analysis
 from swing_mjx.measures import objectives
-from swing_mjx.outputs import analysis
 from swing_mjx.physics import simulate
 from swing_mjx.search import kernel, native_search, problem, run
 

@@ -9,7 +9,7 @@ import pytest
 from conftest import TINY
 
 from swing_mjx import cli, config, rundir, runtime
-from swing_mjx.outputs import report
+from swing_mjx.evaluation import summary
 from swing_mjx.search import checkpoints, kernel, problem, run, stopping
 
 
@@ -60,7 +60,7 @@ def test_optimise_cli_writes_run_directory(tiny_cli_run, capsys):
     rc, out, stdout, stderr = tiny_cli_run
     assert rc == 0
     res = json.loads(stdout)  # stdout is one strict JSON object and nothing else
-    assert res["status"] == res["report"]["status"] in report.STATUSES
+    assert res["status"] == res["report"]["status"] in summary.STATUSES
     assert "compiling" in stderr and str(out) in stderr
     for name in (
         "config.toml",

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from swing_mjx import config
-from swing_mjx.outputs import analysis
+from swing_mjx.evaluation import analysis
 from swing_mjx.search import native_search, problem
 from swing_mjx.studies import best_known
 

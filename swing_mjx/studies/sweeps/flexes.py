@@ -16,7 +16,8 @@ import jax.numpy as jnp
 import numpy as np
 
 from ... import config
-from ...outputs import analysis, plots
+from ...evaluation import analysis
+from ...outputs import plots
 from ...physics import controls, model, shaft, simulate
 from ...search import problem
 
@@ -87,9 +88,9 @@ def fixed_swing(prob: problem.Problem, params: dict, x_fixed: np.ndarray) -> tup
     rows, curves = [], {}
     for f, (p, cpm, fcpm) in params.items():
         c = config.merge(prob.cfg, {"shaft": {"flex": f}})
-        rep, _, (tr, _, _) = analysis.native_swing(prob, genes, c, model.build(c))
+        rep, _, traj = analysis.native_swing(prob, genes, c, model.build(c))
         rows.append(row(f, cpm, fcpm, np.asarray(p.stiffness), "fixed", np.nan, rep))
-        curves[f] = (tr, rep["impact_time_s"])
+        curves[f] = (traj.rows, rep["impact_time_s"])
     return rows, curves
 
 

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from ... import config, distributed, rundir, runtime
-from ...outputs import analysis
+from ...evaluation import analysis
 from ...physics import model
 from ...search import problem
 from . import flexes, points, search, table

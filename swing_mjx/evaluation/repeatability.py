@@ -58,13 +58,3 @@ def timing_sensitivity(prob: problem.Problem, member: np.ndarray, shift_ms: floa
         return None
     fitness = native_search.evaluate_each(prob, np.vstack([np.asarray(member, float)[None], copies]))[0]
     return losses(float(fitness[0]), fitness[1:], labels, shift_ms)
-
-
-def format_line(sens: dict | None, unit: str) -> str | None:
-    """The text report's line, or None."""
-    if not sens:
-        return None
-    return (
-        f"timing sensitivity one gene moved {sens['shift_ms']:g} ms: worst loss {sens['worst_loss']:.2f} {unit} "
-        f"({sens['worst_gene']} {sens['worst_shift_ms']:+g} ms), median {sens['median_loss']:.2f}"
-    )

@@ -14,9 +14,10 @@ import numpy as np
 
 from .. import config
 from ..measures import checks, contributions, energy, loads, posture
+from ..measures.trajectory import Trajectory
 from ..physics import controls, model, native, simulate
 from ..search import problem
-from . import repeatability, report
+from . import repeatability, summary
 
 
 def config_member(prob: problem.Problem) -> np.ndarray:
@@ -30,15 +31,26 @@ rows_summary = jax.jit(simulate.summary_of_rows)
 
 def native_swing(
     prob: problem.Problem, genes, rcfg: config.Config, built: model.Built
-) -> tuple[dict, float, tuple]:
-    """One member on MuJoCo's C engine with the model `rb` of config `rcfg`: its report, fitness
-    and (rows, qpos, qvel)."""
+) -> tuple[dict, float, Trajectory]:
+    """One member on MuJoCo's C engine with the model `built` of config `rcfg`: its report, fitness
+    and trajectory."""
     rows, qpos, qvel = native.trajectory(built, rcfg, genes, rcfg.sim.n_steps)
     s = rows_summary(rows, simulate.GeometryParams.from_built(built), prob.ref)
-    rep, f = report.summary_report(
+    rep, f = summary.summary_report(
         prob.objective, prob.cfg.penalty, s, jnp.asarray(built.ball), prob.cfg.ball
     )
-    return rep, f, (rows, qpos, qvel)
+    return rep, f, Trajectory(built, rows, qpos, qvel, rep["impact_time_s"])
+
+
+def measured(traj: Trajectory, rep: dict, onset: np.ndarray, passive: config.Passive) -> dict:
+    """What the measures add to a swing's report `rep`: where its speed came from, the paper's
+    checks, the posture at address and impact, the grip's load and the energy budget."""
+    out = contributions.report(traj)
+    out.update(checks.report(traj, rep | out, onset))
+    out.update(posture.report(traj))
+    out.update(loads.report(traj, passive))
+    out["energy_budget_j"] = energy.budget(traj, passive)
+    return out
 
 
 def analyse(
@@ -46,7 +58,7 @@ def analyse(
     member: np.ndarray,
     search_f: float | None = None,
     log: Callable[[str], None] = lambda s: None,
-) -> tuple[dict, tuple[np.ndarray, ...]]:
+) -> tuple[dict, Trajectory]:
     """One member's report, with where its clubhead speed came from and the paper's checks, and its
     full trajectory: the swing re-simulated on the C engine at the report's accuracy
     (`sim.report_integrator`, `sim.report_dt`). Beside it, `search`: the same swing at the search's
@@ -63,7 +75,6 @@ def analyse(
     rcfg = config.merge(prob.cfg, {"sim": {"integrator": sim.report_integrator, "dt": sim.report_dt}})
     rb = model.build(rcfg)
     rep, _, traj = native_swing(prob, genes, rcfg, rb)
-    rows, qpos, qvel = traj
     search = {"integrator": sim.integrator, "dt_s": sim.dt, "status": srep["status"]}
     if "miss_distance_m" in srep:
         search["miss_distance_m"] = srep["miss_distance_m"]
@@ -75,11 +86,7 @@ def analyse(
         "integrator": sim.report_integrator,
         "dt_s": sim.report_dt,
     }
-    rep.update(contributions.report(rb, rows, qpos, qvel, rep["impact_time_s"]))
-    rep.update(checks.report(rb, rows, qpos, qvel, rep, np.asarray(genes.onset)))
-    rep.update(posture.report(rb, rows, qpos, rep["impact_time_s"]))
-    rep.update(loads.report(rb, prob.cfg.passive, rows, qpos, qvel, rep["impact_time_s"]))
-    rep["energy_budget_j"] = energy.budget(rb, prob.cfg.passive, rows, qpos, qvel, rep["impact_time_s"])
+    rep.update(measured(traj, rep, np.asarray(genes.onset), prob.cfg.passive))
     rep["timing_sensitivity"] = repeatability.timing_sensitivity(prob, np.asarray(member, float))
-    rep["headline"] = report.headline(rep)  # the text report's first line, hints included, in the JSON too
+    rep["headline"] = summary.headline(rep)  # the text report's first line, hints included, in the JSON too
     return rep, traj

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from swing_mjx import config
-from swing_mjx.outputs import analysis, repeatability, report
+from swing_mjx.evaluation import analysis, repeatability
+from swing_mjx.outputs import report
 from swing_mjx.search import problem
 
 
@@ -16,7 +17,7 @@ def test_the_losses_of_four_copies_known_by_hand():
     assert sens["median_loss"] == 1.5  # losses 1, 3, -0.5, 2
     assert sens["losses"]["onset_arm -1 ms"] == -0.5
     assert repeatability.losses(10.0, np.array([]), [], 1.0) is None
-    line = repeatability.format_line(sens, "m/s")
+    line = report.sensitivity_line(sens, "m/s")
     assert "worst loss 3.00 m/s (onset_torso +1 ms), median 1.50" in line
 
 

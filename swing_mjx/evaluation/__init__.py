@@ -1,0 +1,1 @@
+"""What a result is worth: a swing's report from its streamed summary, the optimum re-simulated on the C engine with every measure, and the timing's sensitivity (between the search and the outputs, which only write it)."""
