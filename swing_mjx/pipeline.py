@@ -66,25 +66,26 @@ def optimise(
     if out is not None and writer and not claimed:
         need = checkpoints.CHECKPOINT if resume else None
         lock = rundir.claim(out, resume, False, need, toml)
+    rd = None if out is None else rundir.RunDir(out)  # the run's files, by what each holds
     try:
-        if out is not None and writer:
-            rundir.RunDir(out).config.write_text(toml)
-            rundir.record(out, cfg, argv)
+        if rd is not None and writer:
+            rd.config.write_text(toml)
+            rundir.record(rd.root, cfg, argv)
         log("building the model ...")
         prob = problem.make_problem(cfg)
-        res = run.optimise(prob, out, resume, log=log if writer else lambda s: None, write=writer)
+        res = run.optimise(prob, rd, resume, log=log if writer else lambda s: None, write=writer)
         if not writer:  # process 0 reports and writes
             return None
-        ckpt = None if out is None else out / checkpoints.CHECKPOINT
-        with runtime.Signals(out is not None, writing=res.generations_run, checkpoint=ckpt):
-            return finish(prob, res, out, log)
+        ckpt = None if rd is None else rd.checkpoint
+        with runtime.Signals(rd is not None, writing=res.generations_run, checkpoint=ckpt):
+            return finish(prob, res, rd, log)
     finally:
         if lock is not None:
             lock.close()
 
 
 def finish(
-    prob: problem.Problem, res: run.SearchResult, out: Path | None, log: Callable[[str], None]
+    prob: problem.Problem, res: run.SearchResult, rd: rundir.RunDir | None, log: Callable[[str], None]
 ) -> RunResult:
     """After the search: the polish, the report of the optimum re-simulated, the result record and,
     with `out`, the run's files (the result last)."""
@@ -94,9 +95,9 @@ def finish(
         best, fitness = polish["x"], polish["fitness"]
     rep, traj = analysis.analyse(prob, best, fitness, log)  # the search's fitness of `best`
     result = _result(prob, res, best, fitness, rep, polish)
-    if out is not None:
-        _save_optimum(out, prob, res, result, traj, log)
-    return RunResult(res, result, None if out is None else rundir.RunDir(out))
+    if rd is not None:
+        _save_optimum(rd, prob, res, result, traj, log)
+    return RunResult(res, result, rd)
 
 
 def _polish(prob: problem.Problem, best: np.ndarray, log: Callable[[str], None]) -> dict | None:
@@ -119,7 +120,7 @@ def _polish(prob: problem.Problem, best: np.ndarray, log: Callable[[str], None])
 
 
 def _save_optimum(
-    out: Path,
+    rd: rundir.RunDir,
     prob: problem.Problem,
     res: run.SearchResult,
     result: dict,
@@ -127,7 +128,7 @@ def _save_optimum(
     log: Callable[[str], None],
 ) -> None:
     """The run's files, its result last: a directory without it is not a finished run."""
-    rd = rundir.RunDir(out)
+    out = rd.root
     rd.best.unlink(missing_ok=True)  # a resumed run's earlier one, until this one is whole
     checkpoints.write_history(rd.history, res.history)
     log("writing the trajectory, its exports and figures ...")

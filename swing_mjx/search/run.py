@@ -21,7 +21,7 @@ from typing import Any
 import jax
 import numpy as np
 
-from .. import distributed, runtime
+from .. import distributed, rundir, runtime
 from ..measures import objectives
 from ..physics import simulate
 from . import checkpoints, kernel, problem, stopping
@@ -234,7 +234,7 @@ def _result(lp: _Loop, state, i: int) -> SearchResult:
 
 def optimise(
     prob: problem.Problem,
-    out: Path | None = None,
+    out: rundir.RunDir | Path | None = None,
     resume: bool = False,
     log: Callable[[str], None] | None = None,
     stop_after: int | None = None,
@@ -244,9 +244,10 @@ def optimise(
 ) -> SearchResult:
     """One search of `prob` (`search` of its kernel, `kernel.build(prob)` unless `kern` is given:
     an earlier call's compiled functions, or another engine's, read with `prob`'s budget),
-    checkpointed under the run directory `out`."""
-    ckpt = out / checkpoints.CHECKPOINT if out is not None else None
-    if out is not None and write:
-        out.mkdir(parents=True, exist_ok=True)
+    checkpointed in the run directory `out` (its `RunDir`, or its path)."""
+    rd = None if out is None else out if isinstance(out, rundir.RunDir) else rundir.RunDir(Path(out))
+    ckpt = None if rd is None else rd.checkpoint
+    if rd is not None and write:
+        rd.root.mkdir(parents=True, exist_ok=True)
     kern = kernel.build(prob) if kern is None else dataclasses.replace(kern, prob=prob)
     return search(kern, ckpt, resume, log, stop_after, base, write)[0]
