@@ -3,8 +3,9 @@ from the runs.
 
     python scripts/results.py run                 # every study into runs/results/NAME/ (resumable)
     python scripts/results.py run --quick --out runs/results_quick   # each at a tiny budget
-    python scripts/results.py table runs/results  # the runs' summaries -> docs/results_summary.json
-                                                  # and the README's table (between its markers)
+    python scripts/results.py table runs/results  # the runs' summaries -> docs/results_summary.json,
+                                                  # the README's table and docs/results.md's table
+                                                  # of the default against the paper (between markers)
 
 `run` runs each study's `swing-mjx` command (STUDIES) into its own run directory, one after the
 other, with a progress line and the time it expects for the whole before it starts (each study's
@@ -14,9 +15,10 @@ rerun to go on. `--quick` runs each at a tiny budget (a run: 2 generations of 16
 `--quick`), to check that every study runs and writes its table.
 
 `table` reads the run directories, writes one summary per study (its numbers, the date, commit and
-CPU of its run and the time it took, from its files) to `--store`, and the README's table from
-those summaries. `table --check` renders the README's table from the stored summaries and says
-whether the README holds it (the test suite calls it so).
+CPU of its run and the time it took, from its files) to `--store`, and from those summaries the
+README's table of the studies and docs/results.md's table of the default run against the paper
+(with the rigid club's gap beside the thesis's). `table --check` renders both from the stored
+summaries and says whether the files hold them (the test suite calls it so).
 """
 
 from __future__ import annotations
@@ -34,6 +36,8 @@ from swing_mjx import rundir
 
 ROOT = Path(__file__).resolve().parents[1]
 BEGIN, END = "<!-- results table: scripts/results.py table -->", "<!-- end of the results table -->"
+PAPER_BEGIN = "<!-- the default against the paper: scripts/results.py table -->"
+PAPER_END = "<!-- end of the default against the paper -->"
 
 
 @dataclass(frozen=True)
@@ -186,7 +190,137 @@ def summary(s: Study, d: Path) -> dict | None:
             f"{best['fitness']:.2f}); Gx, Gy, Gz {gx:.1f}, {gy:+.1f}, {gz:+.1f} m/s"
         )
     cell += f"; {rep.get('checks_passed', '-')} checks"
-    return {"study": s.name, "what": s.what, "result": cell, **_provenance(d, d / rundir.BEST)}
+    out = {"study": s.name, "what": s.what, "result": cell, **_provenance(d, d / rundir.BEST)}
+    if s.name == "default" and rep.get("impact") and "posture" in rep:
+        rigid = d.parent / "rigid" / rundir.BEST
+        out["paper"] = paper_rows(best, json.loads(rigid.read_text()) if rigid.is_file() else None)
+    return out
+
+
+def _passes(rep: dict, *names: str) -> str:
+    """The report's checks `names`, each "pass" or "fail"."""
+    return ", ".join("pass" if rep["checks"][n]["pass"] else "fail" for n in names)
+
+
+def _value(rep: dict, name: str) -> float:
+    return float(rep["checks"][name]["value"])
+
+
+def paper_rows(best: dict, rigid: dict | None) -> list[list[str]]:
+    """The default run's swing against the paper's optimum (sec. 3, figs. 7-9) and the thesis's
+    rigid club: quantity, the paper's value, the run's, and its checks (docs/checks.md)."""
+    rep, v = best["report"], best["variables"]
+    pos = rep["posture"]
+    ad, im = pos["address"]["values"], pos["impact"]["values"]
+    gx, gy, gz = rep["clubhead_velocity_mps"]
+    split = {k: x[0] for k, x in rep["velocity_contribution_mps"].items()}
+    order = ", ".join(f"{k} {x:.1f}" for k, x in sorted(split.items(), key=lambda kv: -kv[1]))
+    onsets = [v[f"onset_{j}"] for j in ("torso", "shoulder", "arm", "wrist")]
+    burst = 1000 * v["duration_wrist"]
+    onset_cell = ", ".join(f"{t:.3f}" for t in onsets) + f" (`M_Wrist` for {burst:.0f} ms)"
+    pk, pl, d = rep["peak_torque_nm"], rep["swing_plane_deg"], rep["shaft_deflection_cm"]
+    sens = rep.get("timing_sensitivity") or {}
+    rows = [
+        [
+            "the address: hub, lie, ball out",
+            "a 1.83 m golfer",
+            f"{ad['hub_height_m']:.2f} m, {ad['lie_deg']:.1f} deg, {ad['ball_out_m']:.2f} m",
+            ", ".join("pass" if x else "fail" for x in pos["address"]["pass"].values()),
+        ],
+        [
+            "at impact: butt up, shaft below horizontal, the head's rise after the top",
+            "-",
+            f"{im['butt_height_m']:.2f} m, {im['shaft_below_horizontal_deg']:.1f} deg, {im['head_rise_m']:.3f} m",
+            ", ".join("pass" if x else "fail" for x in pos["impact"]["pass"].values()),
+        ],
+        [
+            "Gx, Gy, Gz at impact (m/s)",
+            "41.9, -7.2, +6.1",
+            f"{gx:.1f}, {gy:+.1f}, {gz:+.1f}",
+            _passes(rep, "gx_mps", "gy_mps", "gz_mps"),
+        ],
+        ["where Gx comes from (m/s)", 'the wrist "minor"', order, _passes(rep, "wrist_share")],
+        [
+            "the club's roll about the arm, top to impact",
+            "about 90 deg",
+            f"{_value(rep, 'club_roll_deg'):.1f} deg",
+            _passes(rep, "club_roll_deg"),
+        ],
+        [
+            "onsets torso, shoulder, arm, wrist (s)",
+            "0, 0.07, 0.17, 0.16",
+            onset_cell,
+            _passes(rep, "onset_sequence_s"),
+        ],
+        [
+            "peak torques torso, shoulder (N m)",
+            "136, 85",
+            f"{pk['torso']:.0f}, {pk['shoulder']:.0f}",
+            _passes(rep, "torque_torso_nm", "torque_shoulder_nm"),
+        ],
+        [
+            "swing plane max, at impact (deg)",
+            "165, 130",
+            f"{pl['max']:.1f}, {pl['at_impact']:.1f}",
+            _passes(rep, "plane_max_deg", "plane_at_impact_deg"),
+        ],
+        [
+            "toe-up max, toe at impact (cm)",
+            "7.3, -2.1",
+            f"{d['toe_max']:.1f}, {d['toe_at_impact']:.1f}",
+            _passes(rep, "toe_max_cm", "toe_at_impact_cm"),
+        ],
+        [
+            "lag max (cm), its time before impact",
+            "-4.0, 40 ms",
+            f"{d['lead_lag_min']:.1f}, {_value(rep, 'lag_max_before_impact_ms'):.0f} ms",
+            _passes(rep, "lag_max_cm", "lag_max_before_impact_ms"),
+        ],
+        ["lead at impact (cm)", "+4.0", f"{d['lead_at_impact']:+.1f}", _passes(rep, "lead_at_impact_cm")],
+        [
+            "the paper's checks; penalties; fitness by the report (the search's)",
+            "-",
+            f"{rep['checks_passed']}; {sum(rep['penalties'].values()):.2f} m/s; {rep['fitness']:.2f} ({best['fitness']:.2f})",
+            "-",
+        ],
+    ]
+    if sens:
+        rows.append(
+            [
+                "one gene moved 1 ms: the worst loss, the median",
+                "-",
+                f"{sens['worst_loss']:.2f} m/s ({sens['worst_gene']} {sens['worst_shift_ms']:+g} ms), {sens['median_loss']:.2f}",
+                "-",
+            ]
+        )
+    if rigid is not None:
+        gap = rep["fitness"] - rigid["report"]["fitness"]
+        rows.append(
+            [
+                "re-optimised with a rigid club (the same pipeline and seed)",
+                "the thesis: 1.87 m/s slower",
+                f"{rigid['report']['fitness']:.2f} m/s by the report, {gap:.2f} slower; {rigid['report']['checks_passed']}",
+                "pass" if gap <= 2.0 else "fail",
+            ]
+        )
+    return rows
+
+
+def render_paper(summaries: list[dict]) -> str:
+    """docs/results.md's table of the default against the paper, from the stored summaries."""
+    d = next((s for s in summaries if s["study"] == "default" and s.get("result")), None)
+    if d is None:
+        return "The default run has not finished: `make results` runs it."
+    run = f"The default run (`make run`, seed 0) of {d['date']}, commit {d['commit']}, on {d['cpu']}"
+    if not d.get("paper"):
+        return run + ": its swing has no impact to set beside the paper's."
+    lines = [
+        f"{run} ({d['minutes']:.1f} min):",
+        "",
+        "| quantity | paper | default (re-simulated at the report's step) | checks |",
+        "|---|---|---|---|",
+    ]
+    return "\n".join(lines + ["| " + " | ".join(r) + " |" for r in d["paper"]])
 
 
 def render(summaries: list[dict]) -> str:
@@ -207,27 +341,41 @@ def render(summaries: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def table(runs: Path, store: Path, readme: Path, check: bool) -> int:
-    """The summaries to `store` and the table into `readme`; with `check`, only whether they agree."""
+def _put(text: str, begin: str, end: str, block: str) -> str | None:
+    """`text` with `block` between its markers (None: it has none)."""
+    if begin not in text or end not in text:
+        return None
+    head, rest = text.split(begin, 1)
+    return head + begin + "\n" + block + "\n" + end + rest.split(end, 1)[1]
+
+
+def table(runs: Path, store: Path, readme: Path, page: Path, check: bool) -> int:
+    """The summaries to `store`, the studies' table into `readme` and the default against the paper
+    into `page`; with `check`, only whether they agree with the stored summaries."""
     if not check:
         rows = [
             summary(s, runs / s.name) or {"study": s.name, "what": s.what, "result": None} for s in STUDIES
         ]
         store.write_text(json.dumps(rows, indent=1) + "\n")
-    text = readme.read_text() if readme.exists() else f"{BEGIN}\n{END}\n"
     rows = json.loads(store.read_text())
-    if BEGIN not in text or END not in text:
-        print(f"results: {readme} has no results table markers", file=sys.stderr)
-        return 2
-    head, rest = text.split(BEGIN, 1)
-    new = head + BEGIN + "\n" + render(rows) + "\n" + END + rest.split(END, 1)[1]
-    if check:
-        same = new == text
-        print(f"results: {readme}'s table is {'what' if same else 'not what'} {store} gives")
-        return 0 if same else 1
-    readme.write_text(new)
-    print(f"results: {store} and the table in {readme} written from {runs}/")
-    return 0
+    bad = 0
+    for path, begin, end, block in (
+        (readme, BEGIN, END, render(rows)),
+        (page, PAPER_BEGIN, PAPER_END, render_paper(rows)),
+    ):
+        text = path.read_text() if path.exists() else f"{begin}\n{end}\n"
+        new = _put(text, begin, end, block)
+        if new is None:
+            print(f"results: {path} has no table markers ({begin})", file=sys.stderr)
+            return 2
+        if check:
+            same = new == text
+            bad += not same
+            print(f"results: {path}'s table is {'what' if same else 'not what'} {store} gives")
+        else:
+            path.write_text(new)
+            print(f"results: the table in {path} written from {store}")
+    return 1 if bad else 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -249,6 +397,12 @@ def main(argv: list[str] | None = None) -> int:
         "--store", type=Path, default=ROOT / "docs/results_summary.json", help="the summaries' file"
     )
     t.add_argument("--readme", type=Path, default=ROOT / "README.md", help="the file whose table is written")
+    t.add_argument(
+        "--page",
+        type=Path,
+        default=ROOT / "docs/results.md",
+        help="the page of the default against the paper",
+    )
     t.add_argument("--check", action="store_true", help="render from --store and compare, write nothing")
     a = ap.parse_args(argv)
     if a.cmd == "run":
@@ -257,7 +411,7 @@ def main(argv: list[str] | None = None) -> int:
         if bad:
             ap.error(f"unknown study: {', '.join(bad)} (studies: {', '.join(s.name for s in STUDIES)})")
         return run(a.out, names, a.quick)
-    return table(a.runs, a.store, a.readme, a.check)
+    return table(a.runs, a.store, a.readme, a.page, a.check)
 
 
 if __name__ == "__main__":

@@ -104,14 +104,26 @@ def test_a_results_table_is_written_from_run_directories(tiny_cli_run, tmp_path)
 
     results = _results()
     shutil.copytree(tiny_cli_run[1], tmp_path / "runs" / "default")
-    store, readme = tmp_path / "summary.json", tmp_path / "README.md"
-    assert (
-        results.main(["table", str(tmp_path / "runs"), "--store", str(store), "--readme", str(readme)]) == 0
-    )
+    store, readme, page = tmp_path / "summary.json", tmp_path / "README.md", tmp_path / "results.md"
+    argv = [
+        "table",
+        str(tmp_path / "runs"),
+        "--store",
+        str(store),
+        "--readme",
+        str(readme),
+        "--page",
+        str(page),
+    ]
+    assert results.main(argv) == 0
     rows = json.loads(store.read_text())
     assert [r["study"] for r in rows] == [s.name for s in results.STUDIES]
     assert "by the report" in rows[0]["result"] and rows[0]["commit"] != "?"
     assert all(r["result"] is None for r in rows[1:])
     text = readme.read_text()
     assert "| default: the default run" in text and text.count("not run yet") == len(rows) - 1
-    assert results.main(["table", "--check", "--store", str(store), "--readme", str(readme)]) == 0
+    paper = page.read_text()  # the default against the paper, from the same run's report
+    assert results.PAPER_BEGIN in paper and (f"of {rows[0]['date']}, commit {rows[0]['commit']}" in paper)
+    assert ("| Gx, Gy, Gz at impact (m/s) | 41.9, -7.2, +6.1 |" in paper) == ("paper" in rows[0])
+    check = ["table", "--check", "--store", str(store), "--readme", str(readme), "--page", str(page)]
+    assert results.main(check) == 0
