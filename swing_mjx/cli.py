@@ -97,7 +97,9 @@ def _sweep_flags(p: argparse.ArgumentParser) -> None:
 
 
 def _bench_flags(p: argparse.ArgumentParser) -> None:
-    p.add_argument("config", nargs="?", default=None, help="TOML config (default: built-in defaults)")
+    p.add_argument(
+        "config", nargs="?", default=None, help="TOML config (default: the defaults, configs/paper.toml's)"
+    )
     _set_flag(p)
     p.add_argument(
         "--quick",
@@ -149,7 +151,9 @@ def _compare_flags(p: argparse.ArgumentParser) -> None:
 
 
 def _config_flags(p: argparse.ArgumentParser) -> None:
-    p.add_argument("config", nargs="?", default=None, help="TOML config (default: built-in defaults)")
+    p.add_argument(
+        "config", nargs="?", default=None, help="TOML config (default: the defaults, configs/paper.toml's)"
+    )
     _set_flag(p)
     p.add_argument("--list", action="store_true", help="list the keys (the default action)")
 

@@ -275,6 +275,7 @@ def to_toml(cfg: Config) -> str:
         for k, f in keys(sec).items():
             source = f.metadata.get("source")
             note = f"{f.metadata['unit']}; source: {source}" if source else f.metadata["unit"]
+            note += "; the default: the config of record's" if f.metadata.get("record") else ""
             lines.append(f"{k} = {fmt(getattr(sec, k))}  # {note}")
         lines.append("")
     return "\n".join(lines)

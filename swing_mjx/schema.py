@@ -8,7 +8,9 @@ from. Table 1 and Table 2 values are from MacKenzie & Sprigings (2009), Sports E
 
 from __future__ import annotations
 
+import tomllib
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 
@@ -76,6 +78,30 @@ def _u(unit: str, check=None, source: str | None = None) -> Any:
     return field(metadata={"unit": unit, "check": check, "source": source})
 
 
+# The config of record: the default's research choices (the reading of the open geometry and its
+# optimum, the search and its step, the wrist's stops, the shaft's fit, the muscle law's open
+# forms). Each is an `_r` field, whose default is read from it, not written here; every other
+# default is the paper's constant or a neutral setting. It is configs/paper.toml, in the package
+# as paper.toml; a research result changes that file, not the code.
+RECORD = Path(__file__).with_name("paper.toml")
+_RECORDED = tomllib.loads(RECORD.read_text())
+
+
+def _r(key: str, unit: str, check=None, of: type | None = None) -> Any:
+    """A research choice (`key`: "section.name"): a config field whose default is the config of
+    record's value."""
+    node: Any = _RECORDED
+    for part in key.split("."):
+        if not isinstance(node, dict) or part not in node:
+            raise RuntimeError(
+                f"the config of record '{RECORD}' has no '{key}': every research choice is set there"
+            )
+        node = node[part]
+    default = tuple(node) if isinstance(node, list) else node
+    meta = {"unit": unit, "check": check, "of": of, "source": None, "record": True}
+    return field(default=default, metadata=meta)
+
+
 PAPER_TABLE_1 = "MacKenzie & Sprigings 2009, Table 1"
 PAPER_TABLE_2 = "MacKenzie & Sprigings 2009, Table 2"
 SMITS_SMITH = "Smits & Smith 1994 (Science and Golf II)"
@@ -132,13 +158,13 @@ class Muscle:
 
 @dataclass(frozen=True)
 class Muscles:
-    eccentric_max: float = _f(1.5, "x Tm", _at_least(1.0))
+    eccentric_max: float = _r("muscles.eccentric_max", "x Tm", _at_least(1.0))
     # the eccentric branch's shape below eccentric_max: the van Soest & Bobbert-like hyperbola, or
     # eq. 3 as printed (singular at -omega_max/Gamma) clipped at eccentric_max (muscles.py)
-    eccentric_form: str = _f("hyperbola", "hyperbola/printed", _one_of("hyperbola", "printed"))
+    eccentric_form: str = _r("muscles.eccentric_form", "hyperbola/printed", _one_of("hyperbola", "printed"))
     # eq. 2 after switch-off: "mixed" (tau_deact in its second term only: a generator off within
     # 14 ms still rises to 0.25 Tm) or "decay" (the level reached decays with tau_deact; muscles.py)
-    deactivation: str = _f("mixed", "mixed/decay", _one_of("mixed", "decay"))
+    deactivation: str = _r("muscles.deactivation", "mixed/decay", _one_of("mixed", "decay"))
     # every generator's tau_act multiplied (Table 1's 0.020 s at 1): the rate of torque development
     # that the sequel varied to make golfers of different speeds (configs/sequel.toml)
     tau_act_scale: float = _f(1.0, "x tau_act", _pos)
@@ -155,13 +181,13 @@ class Muscles:
 class Passive:
     # the wrist's anatomical range, on by default (docs/model.md, "The wrist's anatomical range"):
     # the radial end at the top's cock, held hard ...
-    wrist_min_deg: float = _f(70.0, "deg")
-    wrist_stop_stiffness: float = _f(3000.0, "N m/rad", _nonneg)
-    wrist_stop_damping: float = _f(20.0, "N m s/rad", _nonneg)
+    wrist_min_deg: float = _r("passive.wrist_min_deg", "deg")
+    wrist_stop_stiffness: float = _r("passive.wrist_stop_stiffness", "N m/rad", _nonneg)
+    wrist_stop_damping: float = _r("passive.wrist_stop_damping", "N m s/rad", _nonneg)
     # ... and the ulnar end 111.5 deg on (the dart-thrower's arc), cushioned
-    wrist_max_deg: float = _f(181.5, "deg")
-    wrist_max_stiffness: float = _f(300.0, "N m/rad", _nonneg)
-    wrist_max_damping: float = _f(2.0, "N m s/rad", _nonneg)
+    wrist_max_deg: float = _r("passive.wrist_max_deg", "deg")
+    wrist_max_stiffness: float = _r("passive.wrist_max_stiffness", "N m/rad", _nonneg)
+    wrist_max_damping: float = _r("passive.wrist_max_damping", "N m s/rad", _nonneg)
 
 
 @dataclass(frozen=True)
@@ -169,26 +195,32 @@ class GeometryChoices:
     """Every open choice of the paper's lost figures 1-3, with its whole range (docs/model.md)."""
 
     torso_tilt_deg: float = _f(30.0, "deg")
-    shoulder_axis_pose: str = _f("top", "top/address", _one_of("top", "address"))
-    shoulder_axis_tilt_deg: float = _f(45.32, "deg from vertical", _in(0, 180))
-    shoulder_axis_azimuth_deg: float = _f(219.7, "deg from +x toward +y", _in(-360, 360))
-    top_arm_elevation_deg: float = _f(0.9626, "deg", _in(-90, 90))
-    top_arm_azimuth_deg: float = _f(137.25, "deg from +x toward +y", _in(-360, 360))
-    # the hinge the text fixes: along the face normal at the address (docs/model.md)
-    wrist_axis_pose: str = _f("address", "top/address", _one_of("top", "address"))
-    wrist_axis_deg: float = _f(
-        0.5162, "deg: top, about the arm from Sz; address, from the face normal", _in(-360, 360)
+    shoulder_axis_pose: str = _r("geometry.shoulder_axis_pose", "top/address", _one_of("top", "address"))
+    shoulder_axis_tilt_deg: float = _r("geometry.shoulder_axis_tilt_deg", "deg from vertical", _in(0, 180))
+    shoulder_axis_azimuth_deg: float = _r(
+        "geometry.shoulder_axis_azimuth_deg", "deg from +x toward +y", _in(-360, 360)
     )
-    address_torso_deg: float = _f(94.07, "deg")
-    address_q_arm_deg: float = _f(67.88, "deg")  # the text: "approximately 90 deg at a normal address"
+    top_arm_elevation_deg: float = _r("geometry.top_arm_elevation_deg", "deg", _in(-90, 90))
+    top_arm_azimuth_deg: float = _r("geometry.top_arm_azimuth_deg", "deg from +x toward +y", _in(-360, 360))
+    # the hinge the text fixes: along the face normal at the address (docs/model.md)
+    wrist_axis_pose: str = _r("geometry.wrist_axis_pose", "top/address", _one_of("top", "address"))
+    wrist_axis_deg: float = _r(
+        "geometry.wrist_axis_deg",
+        "deg: top, about the arm from Sz; address, from the face normal",
+        _in(-360, 360),
+    )
+    address_torso_deg: float = _r("geometry.address_torso_deg", "deg")
+    address_q_arm_deg: float = _r(
+        "geometry.address_q_arm_deg", "deg"
+    )  # the text: "approximately 90 deg at a normal address"
     # the wrist cocked at the address, the same way as at the top (Q_Wrist = 180 minus this); 0 is
     # the club in line with the arm. The default's is what stands the club at a driver's 58 deg lie
     # with the sole flat (readings.cocked_for_lie; docs/model.md), to the digit the search was run on
-    address_wrist_deg: float = _f(-0.8164105442555183, "deg", _in(-60, 60))
-    arm_rotation_sign: int = _f(-1, "+1/-1", _one_of(1, -1))
+    address_wrist_deg: float = _r("geometry.address_wrist_deg", "deg", _in(-60, 60))
+    arm_rotation_sign: int = _r("geometry.arm_rotation_sign", "+1/-1", _one_of(1, -1))
     club_loft_deg: float = _f(10.5, "deg", _in(0, 60))
     ball_height: float = _f(0.03, "m")
-    ball_offset: tuple[float, float, float] = _f([0.0003621, 0.0, 0.0], "m")
+    ball_offset: tuple[float, float, float] = _r("geometry.ball_offset", "m")
 
 
 @dataclass(frozen=True)
@@ -200,25 +232,24 @@ class Initial:
 @dataclass(frozen=True)
 class Shaft:
     flex: str = _f("R", "L/A/R/S/X/rigid/custom", _one_of("L", "A", "R", "S", "X", "rigid", "custom"))
-    cpm: float = _f(250.0, "cycles/min", _pos)
+    cpm: float = _r("shaft.cpm", "cycles/min", _pos)
     # the named flexes' frequencies, L, A, R, S, X (butt clamped, head on)
-    flex_cpm: tuple[float, ...] = _f([220.0, 235.0, 250.0, 265.0, 280.0], "cycles/min", _all_pos)
-    butt_tip_ratio: float = _f(3.5, "-", _at_least(1.0))
-    damping_ratio: float = _f(0.03, "-", _nonneg)
+    flex_cpm: tuple[float, ...] = _r("shaft.flex_cpm", "cycles/min", _all_pos)
+    butt_tip_ratio: float = _r("shaft.butt_tip_ratio", "-", _at_least(1.0))
+    damping_ratio: float = _r("shaft.damping_ratio", "-", _nonneg)
     # how much of the butt the fitter's clamp holds when the cpm is measured (shaft.py: about 13 cm,
     # a frequency analyser's 5 in); the model itself is clamped over its rigid Club_Proximal
     # (0.30 m), so 0.30 is no correction (docs/open_elements.md chose 0.13)
-    clamp_length: float = _f(0.13, "m", _pos)
+    clamp_length: float = _r("shaft.clamp_length", "m", _pos)
 
 
 @dataclass(frozen=True)
 class Sim:
-    # the search's step (integrator at dt), chosen by ranking (docs/step_ranking.md): on the driver's
-    # address RK4 at 0.5 ms ranks the members as the report does; Euler at 0.5 ms, faster, gives up
-    # 3.35 m/s near the optimum
-    dt: float = _f(0.0005, "s", _pos)
+    # the search's step (integrator at dt): the record's is chosen by ranking the members as the
+    # report does (docs/step_ranking.md)
+    dt: float = _r("sim.dt", "s", _pos)
     horizon: float = _f(0.40, "s", _pos)
-    integrator: str = _f("rk4", "euler/rk4/implicitfast", _one_of("euler", "rk4", "implicitfast"))
+    integrator: str = _r("sim.integrator", "euler/rk4/implicitfast", _one_of("euler", "rk4", "implicitfast"))
     gravity: float = _f(9.81, "m/s^2", _nonneg)
     # stop stepping once every member of a batch is past impact (and past the golfer reference's end)
     stop_at_impact: bool = _f(True, "true/false")
@@ -226,10 +257,12 @@ class Sim:
     # the CPU lowering of the batched evaluation (lowering.py): "auto" = on where jax runs on CPU
     lowering: str = _f("auto", "auto/on/off", _one_of("auto", "on", "off"))
     # the swing a command reports (simulate, the optimum of optimise/validate) is re-simulated on the
-    # C engine in float64 at this accuracy: within 0.05 m/s and 0.3 cm of dt -> 0
-    # (docs/integrator_accuracy.md); the search runs at `integrator` and `dt`
-    report_integrator: str = _f("rk4", "euler/rk4/implicitfast", _one_of("euler", "rk4", "implicitfast"))
-    report_dt: float = _f(0.0002, "s", _pos)
+    # C engine in float64 at this accuracy (the record's: docs/integrator_accuracy.md); the search
+    # runs at `integrator` and `dt`
+    report_integrator: str = _r(
+        "sim.report_integrator", "euler/rk4/implicitfast", _one_of("euler", "rk4", "implicitfast")
+    )
+    report_dt: float = _r("sim.report_dt", "s", _pos)
 
     @property
     def n_steps(self) -> int:
@@ -241,13 +274,10 @@ class TimingSection:
     """[timing]: the config's own member, the swing `simulate` runs (controls.Timing is the traced
     onsets and durations a search varies)."""
 
-    # onset s, duration s per generator (torso, shoulder, arm, wrist): the default's speed optimum
-    # (make run: the restarts from a driver's address with the wrist's stops, searched at RK4 0.5 ms
-    # and polished: experiments/2026-12-24_restarts_on_row3; the paper's: 0, 0.07, 0.17, 0.16 s)
-    onset: tuple[float, float, float, float] = _f([0.014567, 0.084858, 0.053655, 0.0], "s", _all_nonneg)
-    duration: tuple[float, float, float, float] = _f(
-        [0.391953, 0.321307, 0.317513, 0.00069], "s", _all_nonneg
-    )
+    # onset s, duration s per generator (torso, shoulder, arm, wrist): the record's is the default
+    # problem's speed optimum (configs/paper.toml says whose); the paper's onsets: 0, 0.07, 0.17, 0.16 s
+    onset: tuple[float, float, float, float] = _r("timing.onset", "s", _all_nonneg)
+    duration: tuple[float, float, float, float] = _r("timing.duration", "s", _all_nonneg)
     tm_scale: float = _f(1.0, "-", _pos)
     omega_scale: float = _f(1.0, "-", _pos)
 
@@ -310,45 +340,50 @@ class Ball:
     # each m the ball lands beyond the fairway's half-width from the line
     fairway_half_width: float = _f(16.0, "m", _pos, source="a 32 m fairway, within the common 30-35 m")
     offline_cost: float = _f(10.0, "m of carry per m beyond the fairway's edge", _nonneg)
-    # the carry objective: carry minus this x the speed objective's penalties (m/s); 5.8 is this
-    # flight's own slope of carry on clubhead speed at 44-52 m/s (experiments/2026-12-17_carry_checks/carry_checks.py)
-    carry_per_mps: float = _f(
-        5.8, "m of carry per m/s of penalty", _nonneg, source="this flight's slope, docs/carry.md"
-    )
+    # the carry objective: carry minus this x the speed objective's penalties (m/s); the record's is
+    # this flight's own slope of carry on clubhead speed (experiments/2026-12-17_carry_checks)
+    carry_per_mps: float = _r("ball.carry_per_mps", "m of carry per m/s of penalty", _nonneg)
 
 
 @dataclass(frozen=True)
 class Optimiser:
     objective: str = _f("speed", "a name in objectives.OBJECTIVES")
-    # CMA-ES restarted side by side over the whole budget: on the default's reading the paper's GA
-    # ends in a slower basin from every seed tried (docs/results.md); configs that replicate the
-    # paper's GA say strategy = "ga"
-    strategy: str = _f("restarts", "a name in strategies.STRATEGIES")
-    # the C engine by default: MJX compiles RK4 for a minute or more on a CPU (engines.py)
-    engine: str = _f("native", "a name in engines.ENGINES")
-    cma_sigma0: float = _f(0.3, "fraction of each variable's range (cmaes, restarts)", _fraction)
+    # the record's: CMA-ES restarted side by side over the whole budget (docs/strategies.md); configs
+    # that replicate the paper's GA say strategy = "ga"
+    strategy: str = _r("optimiser.strategy", "a name in strategies.STRATEGIES")
+    # the record's: the C engine, measured faster on a CPU at the default's population (engines.py)
+    engine: str = _r("optimiser.engine", "a name in engines.ENGINES")
+    cma_sigma0: float = _r(
+        "optimiser.cma_sigma0", "fraction of each variable's range (cmaes, restarts)", _fraction
+    )
     # Hansen's TolX and TolFun (cmaes.py): a CMA-ES search has converged below these
-    cma_tol_x: float = _f(1e-5, "fraction of each variable's range (cmaes, restarts)", _pos)
-    cma_tol_fun: float = _f(1e-3, "fitness units (cmaes, restarts)", _pos)
+    cma_tol_x: float = _r("optimiser.cma_tol_x", "fraction of each variable's range (cmaes, restarts)", _pos)
+    cma_tol_fun: float = _r("optimiser.cma_tol_fun", "fitness units (cmaes, restarts)", _pos)
     # restarts.py: the population in restart_instances groups, one CMA-ES each; the run has
     # converged once restart_agree searches ended within restart_agree_tol of the best (0: never,
     # the whole budget runs)
-    restart_instances: int = _f(4, "CMA-ES searches side by side (restarts)", _at_least(1))
-    restart_agree: int = _f(0, "searches (restarts; 0: off, the whole budget)", _nonneg)
-    restart_agree_tol: float = _f(0.02, "fitness units (restarts)", _nonneg)
+    restart_instances: int = _r(
+        "optimiser.restart_instances", "CMA-ES searches side by side (restarts)", _at_least(1)
+    )
+    restart_agree: int = _r(
+        "optimiser.restart_agree", "searches (restarts; 0: off, the whole budget)", _nonneg
+    )
+    restart_agree_tol: float = _r("optimiser.restart_agree_tol", "fitness units (restarts)", _nonneg)
     # the run has converged once restart_stood searches begun after the best last rose by more than
     # restart_agree_tol have ended without raising it (0: never); experiments/2026-12-25_stop_rule
-    restart_stood: int = _f(0, "searches (restarts; 0: off)", _nonneg)
+    restart_stood: int = _r("optimiser.restart_stood", "searches (restarts; 0: off)", _nonneg)
     # a search restarts once its best rose by no more than restart_agree_tol over this many
     # generations (0: only on Hansen's tests); experiments/2026-12-25_stop_rule
-    restart_patience: int = _f(0, "generations (restarts; 0: off)", _nonneg)
+    restart_patience: int = _r("optimiser.restart_patience", "generations (restarts; 0: off)", _nonneg)
     # the odd groups restart at the best member seen, at this step (0: every restart uniform)
-    restart_near_best_sigma: float = _f(0.0, "fraction of each variable's range (restarts)", _in(0, 1))
+    restart_near_best_sigma: float = _r(
+        "optimiser.restart_near_best_sigma", "fraction of each variable's range (restarts)", _in(0, 1)
+    )
     # the GA's Spread test: converged once every variable's spread is below this (0: off, the
     # default, so the paper's GA runs its whole budget as it always has)
     ga_spread_tol: float = _f(0.0, "fraction of each variable's range (ga; 0: off)", _nonneg)
-    population: int = _f(64, "-", _at_least(4))  # the GA's 512 x 100 budget, as 64 x 800
-    generations: int = _f(800, "-", _at_least(1))
+    population: int = _r("optimiser.population", "-", _at_least(4))
+    generations: int = _r("optimiser.generations", "-", _at_least(1))
     elite: int = _f(4, "-", _nonneg)
     tournament: int = _f(3, "-", _at_least(1))
     crossover_rate: float = _f(0.9, "-", _in(0, 1))
@@ -358,9 +393,9 @@ class Optimiser:
     checkpoint_every: int = _f(10, "generations", _at_least(1))
     # stop once the best has gained no more than plateau_tolerance over plateau_generations
     # generations (0: run every generation; the generation count stays the ceiling)
-    # 0 for the restarts, whose best waits hundreds of generations between basins; the GA's 30 (20
-    # stopped a seed 0.75 m/s short, docs/strategies.md)
-    plateau_generations: int = _f(0, "generations", _nonneg)
+    # (the record's 0 for the restarts, whose best waits long between basins; docs/strategies.md
+    # has the GA's)
+    plateau_generations: int = _r("optimiser.plateau_generations", "generations", _nonneg)
     plateau_tolerance: float = _f(0.01, "fitness units", _nonneg)
     onset_bounds: tuple[float, float] = _f([0.0, 0.25], "s")
     # the four onsets held fixed (torso, shoulder, arm, wrist; [] = all searched, -1 = that one
@@ -374,15 +409,15 @@ class Optimiser:
     omega_scale_bounds: tuple[float, float] = _f([0.7, 1.3], "-")
     # a polish of the search's best (polish.py): a local CMA-ES on the C engine, or Adam through MJX;
     # polish_steps is its generations (cmaes) or steps (adam), 0: off
-    polish_method: str = _f("cmaes", "cmaes/adam", _one_of("cmaes", "adam"))
-    polish_steps: int = _f(200, "-", _nonneg)
-    polish_sigma: float = _f(0.1, "fraction of each variable's range (cmaes)", _fraction)
-    polish_members: int = _f(32, "- (cmaes)", _at_least(4))
+    polish_method: str = _r("optimiser.polish_method", "cmaes/adam", _one_of("cmaes", "adam"))
+    polish_steps: int = _r("optimiser.polish_steps", "-", _nonneg)
+    polish_sigma: float = _r("optimiser.polish_sigma", "fraction of each variable's range (cmaes)", _fraction)
+    polish_members: int = _r("optimiser.polish_members", "- (cmaes)", _at_least(4))
     # it stops where Hansen's tests hold for it (at cma_tol_fun, cma_tol_x), and with a patience once
     # its best rose by no more than cma_tol_fun over that many generations (0: off; a stall is no
     # sign of the end here: experiments/2026-12-25_stop_rule)
-    polish_tests: bool = _f(True, "true/false (cmaes)")
-    polish_patience: int = _f(0, "generations (cmaes; 0: off)", _nonneg)
+    polish_tests: bool = _r("optimiser.polish_tests", "true/false (cmaes)")
+    polish_patience: int = _r("optimiser.polish_patience", "generations (cmaes; 0: off)", _nonneg)
     polish_lr: float = _f(0.002, "s (adam)", _pos)
     # the fitness as a golfer repeats the swing (jitter.py, beyond the paper): each member scored
     # as the mean over timing_jitter_samples draws of N(0, timing_jitter_ms) on its onsets and

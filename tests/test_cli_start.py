@@ -67,9 +67,12 @@ def test_config_list_names_the_ball_constants_sources():
         check=True,
     ).stdout
     ball = listing.split("[ball]\n", 1)[1].split("\n\n", 1)[0].splitlines()
-    # the integrator's step and horizon and the objective's cost off the fairway are choices, not constants
-    physical = [line for line in ball if not line.startswith(("flight_dt", "flight_horizon", "offline_cost"))]
-    assert len(physical) == 17 and all("; source: " in line for line in physical)
+    # the integrator's step and horizon and the objective's cost off the fairway are choices, not
+    # constants; the carry's price of a penalty is the config of record's research choice
+    choices = ("flight_dt", "flight_horizon", "offline_cost", "carry_per_mps")
+    physical = [line for line in ball if not line.startswith(choices)]
+    assert len(physical) == 16 and all("; source: " in line for line in physical)
+    assert [line for line in ball if line.startswith("carry_per_mps")][0].endswith("the config of record's")
     assert (
         "source: Bearman & Harvey 1976" in listing
         and "source: Smits & Smith 1994" in listing

@@ -33,3 +33,5 @@ def test_the_wheel_holds_every_module(tmp_path):
     assert any(w.startswith("swing_mjx/studies/sweeps/") for w in wanted)  # the checkout has subpackages
     missing = sorted(wanted - names)
     assert not missing, f"not in the wheel: {missing}"
+    # the config of record the schema reads its research defaults from, as a file of its own
+    assert "swing_mjx/paper.toml" in names

@@ -236,3 +236,32 @@ def test_no_date_in_the_package_but_a_records_name():
         if re.search(r"(?<!experiments/)\b20\d\d-\d\d-\d\d\b(?!_)", line)
     ]
     assert not hits, hits
+
+
+def test_the_research_choices_live_in_the_config_of_record():
+    """Every research choice of the default (a field read from configs/paper.toml, `schema._r`) is
+    written in that file alone: none of their values with four or more significant digits (the
+    reading of the geometry, the optimum's timing) appears in the package's code."""
+    import dataclasses
+
+    from swing_mjx import schema
+
+    assert schema.RECORD.resolve() == (PKG.parent / "configs" / "paper.toml").resolve()
+    recorded = [
+        (f"{name}.{f.name}", getattr(sec, f.name))
+        for name, sec in config.sections(config.Config()).items()
+        for f in dataclasses.fields(sec)
+        if f.metadata.get("record")
+    ]
+    assert {"geometry.shoulder_axis_tilt_deg", "timing.onset", "optimiser.strategy"} <= {
+        k for k, _ in recorded
+    }
+    numbers = {
+        repr(float(x))
+        for _, v in recorded
+        for x in (v if isinstance(v, tuple) else (v,))
+        if isinstance(x, float) and len(repr(abs(x)).replace(".", "").strip("0").split("e")[0]) >= 4
+    }
+    assert len(numbers) > 10
+    code = "\n".join(p.read_text() for p in PKG.rglob("*.py"))
+    assert not [n for n in sorted(numbers) if n in code]
