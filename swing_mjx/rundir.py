@@ -40,8 +40,8 @@ TRAJECTORY = "trajectory"  # .npz, .csv and .mot: the swing's samples
 MODEL = "model.xml"
 PAGE = "index.html"
 FINISHED = (BEST, SUMMARY, SWEEP)  # the file a run writes last, by kind
-# the layout of best.json and summary.json: bumped when a field changes meaning or goes; a file
-# without it is the layout before the version (read as 1)
+# the layout of best.json, summary.json and a sweep's points and rows: bumped when a field changes
+# meaning or goes; a file without it is the layout before the version (read as 1)
 SCHEMA_VERSION = 1
 
 
@@ -85,13 +85,18 @@ def read_result(path: Path) -> dict:
         res = json.loads(path.read_text())
     except (OSError, ValueError) as e:
         raise RunDirError(f"'{path}': unreadable ({e})") from None
-    version = res.get("schema_version", 1) if isinstance(res, dict) else None
-    if not isinstance(version, int) or version > SCHEMA_VERSION:
+    check_version(res.get("schema_version", 1) if isinstance(res, dict) else None, path)
+    return res
+
+
+def check_version(version, path: Path) -> None:
+    """A result file's layout `version` (best.json, summary.json, a sweep's point or row) is one
+    this package reads; else RunDirError in one line."""
+    if not isinstance(version, int) or isinstance(version, bool) or version > SCHEMA_VERSION:
         raise RunDirError(
             f"'{path}': schema_version {version!r}, written by a newer swing-mjx (this one reads up to "
             f"{SCHEMA_VERSION}): update the package to read it"
         )
-    return res
 
 
 PACKAGES = ("swing-mjx", "jax", "jaxlib", "mujoco", "mujoco-mjx", "numpy", "scipy", "optax", "matplotlib")

@@ -221,6 +221,40 @@ def test_a_sweeps_report_types_its_values_and_prints_the_sweeps_table(tmp_path, 
     ]
 
 
+def test_a_sweep_written_by_a_newer_package_is_refused_in_one_line(tmp_path, capsys):
+    """A sweep's rows carry their layout's version; `report` refuses a newer one in one line, and
+    reads a table from before the version as it always has."""
+    from swing_mjx import rundir
+    from swing_mjx.studies.sweeps import table
+
+    d = tmp_path / "sweep"
+    d.mkdir()
+    (d / "config.toml").write_text(config.to_toml(config.Config()))
+    row = table.row(
+        0,
+        0,
+        {"shaft.flex": "R"},
+        {
+            "status": "impact",
+            "fitness": 40.0,
+            "generations_run": 3,
+            "stopped": "generations",
+            "variables": {},
+            "report": {"impact": True},
+        },
+    )
+    assert row["schema_version"] == rundir.SCHEMA_VERSION
+    table.write_csv(d / "sweep.csv", [row])
+    assert table.read_csv(d / "sweep.csv")[0]["schema_version"] == rundir.SCHEMA_VERSION
+    table.write_csv(d / "sweep.csv", [{**row, "schema_version": rundir.SCHEMA_VERSION + 1}])
+    rc, out, err = _cli(capsys, "report", str(d), "--json")
+    assert rc == 2 and out == "" and len(err.strip().splitlines()) == 1
+    assert "written by a newer swing-mjx" in err and "sweep.csv" in err
+    table.write_csv(d / "sweep.csv", [{k: v for k, v in row.items() if k != "schema_version"}])
+    rc, out, _ = _cli(capsys, "report", str(d), "--json")
+    assert rc == 0 and json.loads(out)["rows"][0]["status"] == "impact"
+
+
 def test_sweep_table_has_a_header_and_a_status():
     row = ["R", 250.0, 250.1, 191.0, 123.0, 55.0, "optimised", "miss", 46.8, 51.3, -4.3, -7.1, 52.0, 0.35]
     row += [-15.0, 7.0, 0.0, -24.0, -3.0, 8.0]

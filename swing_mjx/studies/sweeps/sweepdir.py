@@ -67,6 +67,7 @@ class SweepDir:
             res = json.loads(path.read_text())
         except ValueError:
             return None  # a torn write: redo the point
+        rundir.check_version(res.get("schema_version", 1), path)
         if res.get("label") != label:
             raise SweepError(f"'{path}': holds point '{res.get('label')}', not '{label}'")
         return res
@@ -74,7 +75,7 @@ class SweepDir:
     def save_point(self, index: int, result: dict, cfg: config.Config) -> None:
         """Point `index`'s config, then its result (the result's presence marks it done)."""
         self.point_file(index, "toml").write_text(config.to_toml(cfg))
-        report.save_json(self.point_file(index, "json"), result)
+        report.save_json(self.point_file(index, "json"), {"schema_version": rundir.SCHEMA_VERSION, **result})
 
     def write_results(self, cfg: config.Config, rows: list[dict], keys: list[str], fixed=None) -> list[str]:
         """`sweep.csv`, the figures over the grid's axes, the flex sweep's fixed-swing table and

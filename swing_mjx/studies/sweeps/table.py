@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from ... import rundir
 from ...outputs import plots
 from . import points as pts
 
@@ -59,7 +60,9 @@ def flatten(figures: dict, prefix: str = "") -> dict[str, Any]:
 
 
 def row(index: int, group: int, point: dict, result: dict) -> dict[str, Any]:
-    r: dict[str, Any] = {"point": index, "group": group, **pts.values(point)}
+    """One point's row of sweep.csv (its layout's version first: rundir.SCHEMA_VERSION)."""
+    r: dict[str, Any] = {"schema_version": rundir.SCHEMA_VERSION, "point": index, "group": group}
+    r.update(pts.values(point))
     r["status"] = result["status"]
     r["search_best_fitness"] = result["fitness"]  # the search's own (MJX); `fitness`: the report's
     r.update({k: result[k] for k in ("generations_run", "stopped")})
@@ -111,9 +114,14 @@ def _typed(cell: str) -> Any:
 
 
 def read_csv(path: Path) -> list[dict]:
-    """A written sweep.csv's rows, each cell typed back (`_typed`)."""
+    """A written sweep.csv's rows, each cell typed back (`_typed`); a table a newer swing-mjx
+    wrote in a layout this one does not know is refused in one line (a table from before the
+    version has none and reads as is)."""
     with open(path, newline="") as fh:
-        return [{k: _typed(v) for k, v in r.items()} for r in csv.DictReader(fh)]
+        rows = [{k: _typed(v) for k, v in r.items()} for r in csv.DictReader(fh)]
+    for r in rows:
+        rundir.check_version(r.get("schema_version", 1), path)
+    return rows
 
 
 def grid_keys(rows: list[dict]) -> list[str]:
