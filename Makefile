@@ -41,7 +41,7 @@ bench: $(STAMP)
 results: $(STAMP)
 ifeq ($(QUICK),1)
 	$(BIN)/python scripts/results.py run --quick --out runs/results_quick
-	$(BIN)/python scripts/results.py table runs/results_quick --store runs/results_quick/summary.json --readme runs/results_quick/README.md
+	$(BIN)/python scripts/results.py table runs/results_quick --store runs/results_quick/summary.json --readme runs/results_quick/README.md --page runs/results_quick/results.md
 else
 	$(BIN)/python scripts/results.py run
 	$(BIN)/python scripts/results.py table
