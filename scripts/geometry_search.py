@@ -1,7 +1,7 @@
 """Search the geometry the paper's text allows: many readings, each re-optimised, scored on targets.
 
 Usage: python scripts/geometry_search.py [CONFIG] [--readings N] [--pop P] [--gens G] [--seed S]
-           [--out docs/readings.csv] [--set key=value ...] [--range key=lo,hi ...] [--choices CSV]
+           [--out runs/readings.csv] [--set key=value ...] [--range key=lo,hi ...] [--choices CSV]
 
 Draws N readings of the open geometry (geometry.py) from the ranges in RANGES (Latin hypercube;
 `--range` narrows one, `--choices` reruns the readings of an earlier CSV), builds each (a reading
@@ -83,7 +83,7 @@ def main() -> int:
     ap.add_argument("--pop", type=int, default=64)
     ap.add_argument("--gens", type=int, default=10)
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--out", default="docs/readings.csv")
+    ap.add_argument("--out", default="runs/readings.csv")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument(
         "--choices", action="append", default=[], help="a CSV of readings to rerun instead of drawing"

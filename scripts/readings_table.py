@@ -1,6 +1,6 @@
 """Markdown table of geometry readings (the CSVs of scripts/geometry_search.py), best first.
 
-Usage: python scripts/readings_table.py CSV [CSV ...] [--top N] > docs/readings_table.md
+Usage: python scripts/readings_table.py CSV [CSV ...] [--top N] > experiments/2026-12-13_readings/table.md
 
 One row per usable reading: its choices, every target's measure (a measure that misses its target
 is in bold) and the score (the sum of shortfalls, each in its target's scale; 0 = every target met);

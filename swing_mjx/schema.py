@@ -239,7 +239,7 @@ class Shaft:
     damping_ratio: float = _r("shaft.damping_ratio", "-", _nonneg)
     # how much of the butt the fitter's clamp holds when the cpm is measured (shaft.py: about 13 cm,
     # a frequency analyser's 5 in); the model itself is clamped over its rigid Club_Proximal
-    # (0.30 m), so 0.30 is no correction (docs/open_elements.md chose 0.13)
+    # (0.30 m), so 0.30 is no correction (experiments/2026-12-17_open_elements/README.md chose 0.13)
     clamp_length: float = _r("shaft.clamp_length", "m", _pos)
 
 
@@ -348,7 +348,7 @@ class Ball:
 @dataclass(frozen=True)
 class Optimiser:
     objective: str = _f("speed", "a name in objectives.OBJECTIVES")
-    # the record's: CMA-ES restarted side by side over the whole budget (docs/strategies.md); configs
+    # the record's: CMA-ES restarted side by side over the whole budget (experiments/2026-12-17_strategies/README.md); configs
     # that replicate the paper's GA say strategy = "ga"
     strategy: str = _r("optimiser.strategy", "a name in strategies.STRATEGIES")
     # the record's: the C engine, measured faster on a CPU at the default's population (engines.py)
@@ -393,14 +393,14 @@ class Optimiser:
     checkpoint_every: int = _f(10, "generations", _at_least(1))
     # stop once the best has gained no more than plateau_tolerance over plateau_generations
     # generations (0: run every generation; the generation count stays the ceiling)
-    # (the record's 0 for the restarts, whose best waits long between basins; docs/strategies.md
+    # (the record's 0 for the restarts, whose best waits long between basins; experiments/2026-12-17_strategies/README.md
     # has the GA's)
     plateau_generations: int = _r("optimiser.plateau_generations", "generations", _nonneg)
     plateau_tolerance: float = _f(0.01, "fitness units", _nonneg)
     onset_bounds: tuple[float, float] = _f([0.0, 0.25], "s")
     # the four onsets held fixed (torso, shoulder, arm, wrist; [] = all searched, -1 = that one
     # searched): the paper's optimum has 0, 0.07, 0.17, 0.16 s (the test of a
-    # reading in docs/open_elements.md), and "M_Torso being activated at t = 0 s" alone is [0, -1, -1, -1]
+    # reading in experiments/2026-12-17_open_elements/README.md), and "M_Torso being activated at t = 0 s" alone is [0, -1, -1, -1]
     onset_fixed: tuple[float, ...] = _f([], "s (-1: searched)", _held)
     duration_bounds: tuple[float, float] = _f([0.0, 0.40], "s")
     # the four durations held the same way (0: that generator off)

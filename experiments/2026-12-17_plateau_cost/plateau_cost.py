@@ -1,6 +1,6 @@
-"""What the plateau rule would have cost each raced search (scripts/strategy_race.py's curves).
+"""What the plateau rule would have cost each raced search (experiments/2026-12-17_strategies/strategy_race.py's curves).
 
-Usage: python experiments/2026-12-17_plateau_cost/plateau_cost.py [docs/strategies_curves_2026-12-17.npz] [--n 20] [--tol 0.01]
+Usage: python experiments/2026-12-17_plateau_cost/plateau_cost.py [experiments/2026-12-17_strategies/strategies_curves_2026-12-17.npz] [--n 20] [--tol 0.01]
 
 For each search run to its ceiling, the generation where stopping.plateau's rule (no gain above `tol`
 over `n` generations) would have stopped it, the best there against the best at the ceiling, and
@@ -24,7 +24,9 @@ def stop_at(best: np.ndarray, n: int, tol: float) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("curves", nargs="?", default="docs/strategies_curves_2026-12-17.npz")
+    ap.add_argument(
+        "curves", nargs="?", default="experiments/2026-12-17_strategies/strategies_curves_2026-12-17.npz"
+    )
     ap.add_argument("--n", type=int, default=20)
     ap.add_argument("--tol", type=float, default=0.01)
     a = ap.parse_args(argv)

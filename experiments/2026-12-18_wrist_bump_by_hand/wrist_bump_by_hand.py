@@ -1,4 +1,4 @@
-"""How far a wrist torque bends the shaft toe-up, by hand (docs/open_elements.md, "How large a
+"""How far a wrist torque bends the shaft toe-up, by hand (experiments/2026-12-17_open_elements/README.md, "How large a
 wrist pulse's toe-up should be, by hand").
 
 With the arm held, a wrist torque `T` turns the club (the hand with it) at `T / I` about the

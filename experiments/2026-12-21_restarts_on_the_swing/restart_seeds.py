@@ -6,7 +6,7 @@ Usage: python restart_seeds.py TAG SEEDS [CONFIG] [--set section.key=value ...]
 
 Prints one JSON line per seed: the search's and the report's fitness, the generations run, what
 stopped the run, the search's seconds (model build, compiles and generations; not the report) and
-the best genes. The settings of docs/strategies.md's restart table are `BASE`; `--set` adds to them.
+the best genes. The settings of experiments/2026-12-17_strategies/README.md's restart table are `BASE`; `--set` adds to them.
 """
 
 from __future__ import annotations

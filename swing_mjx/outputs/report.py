@@ -203,7 +203,7 @@ def best_known_line(known: dict) -> str:
     if below > 0:
         return (
             head
-            + f"this run ended {below:.3f} below it: another optimum, or a search stopped early (docs/strategies.md)"
+            + f"this run ended {below:.3f} below it: another optimum, or a search stopped early (experiments/2026-12-17_strategies/README.md)"
         )
     return head + f"this run is {-below:.3f} above it: earn it again (experiments/2026-12-22_best_known)"
 

@@ -26,7 +26,7 @@ meets eq. 3 with the same value and slope at `omega = 0` and rises to `eccentric
     T_new = T [e - (e - 1) b / (b - omega)],   b = (e - 1) omega_max / (1 + Gamma),
 
 so every generator's output lies in `[0, eccentric_max * Tm]`. The paper leaves this branch open
-(docs/open_elements.md tests it): `muscles.eccentric_form = "printed"` keeps eq. 3 as printed for
+(experiments/2026-12-17_open_elements/README.md tests it): `muscles.eccentric_form = "printed"` keeps eq. 3 as printed for
 `omega < 0` too, clipped at `eccentric_max` (and held there past the singularity), so a large cap
 (10) is "eq. 3 up to near its singularity"; `eccentric_max = 1` is no eccentric gain in either form.
 The form is a traced 0/1 number (`eccentric_printed`), so a sweep over it is a `vmap`. Works on

@@ -9,7 +9,7 @@
   `polish_patience` (stop after that many generations without a gain above `cma_tol_fun`) is off
   by default.
   The search's end is often not a local optimum: from `make run`'s GA ends (seeds 0-2, 38.9-39.3 m/s)
-  200 generations of 32 reached 42.03-42.07, for 13 % of the GA's evaluations (docs/strategies.md).
+  200 generations of 32 reached 42.03-42.07, for 13 % of the GA's evaluations (experiments/2026-12-17_strategies/README.md).
 - `adam`: MJX is differentiable, so the fitness of one swing can be climbed with optax's Adam
   through the whole simulation. The impact time is found by interpolating the crossing of the
   ball's plane, so Gx at impact is a smooth function of the timing vector between crossings, but

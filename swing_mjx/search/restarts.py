@@ -1,7 +1,7 @@
 """CMA-ES restarted side by side: `instances` independent CMA-ES searches (cmaes.py) share one
 batched population, each restarting where Hansen's stopping tests say it has converged.
 
-Not in MacKenzie & Sprigings (2009), who used a GA (ga.py, kept for replication). The default's landscape has several optima (docs/strategies.md): one
+Not in MacKenzie & Sprigings (2009), who used a GA (ga.py, kept for replication). The default's landscape has several optima (experiments/2026-12-17_strategies/README.md): one
 CMA-ES settles on one of them, and which one depends on the seed. Restarts are the classic remedy
 (Auger & Hansen 2005, IPOP; Hansen 2009, BIPOP). Those grow the population at each restart, which
 would change the evaluation's shape and recompile it; here the population's shape never changes.

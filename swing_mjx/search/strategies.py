@@ -3,7 +3,7 @@
 MacKenzie & Sprigings (2009) used "an evolutionary algorithm approach, as generally expressed in
 theory by Michalewicz": `ga` (ga.py), for replication. `cmaes` (cmaes.py) is
 one CMA-ES; `restarts` (restarts.py) is CMA-ES restarted side by side, measured against both in
-docs/strategies.md. Every strategy is `init(key, params, pop) ->
+experiments/2026-12-17_strategies/README.md. Every strategy is `init(key, params, pop) ->
 state`, `ask(key, state, params) -> x`, `tell(state, x, f, params) -> state`, with a state holding
 at least the last generation (`pop`, `fit`), the best member seen (`best_x`, `best_f`) and the
 generations told (`gen`), so the run loop, its history and its checkpoints (run.py) read every

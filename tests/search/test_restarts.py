@@ -82,7 +82,7 @@ def _compare(f, n, lo, hi, target, tol_fun, factor):
 def test_rastrigin_solved_from_every_seed_within_2x_of_pycma_bipop():
     """Multimodal: one CMA-ES of 16 ends in a local minimum on most seeds; restarts do not.
     Measured (2026-12-21): ours 2,880-51,200 evaluations, median 19,072; pycma 4,865-38,381, median
-    11,788 (docs/strategies.md)."""
+    11,788 (experiments/2026-12-17_strategies/README.md)."""
     _compare(rastrigin, 4, -5.12, 5.12, 1e-3, 1e-3, 2.0)
 
 
@@ -91,7 +91,7 @@ def test_rotated_ellipsoid_solved_from_every_seed_as_pycma_bipop():
     """Unimodal and ill-conditioned: every seed solved, as by pycma, but at several times its
     evaluations. Four groups search side by side where one would do, and each is the tutorial's
     CMA-ES (positive weights only), where pycma's is active CMA with its refinements. Measured
-    (2026-12-21): ours median 11,904, pycma 2,035; the 2x asked of it is not met (docs/strategies.md)."""
+    (2026-12-21): ours median 11,904, pycma 2,035; the 2x asked of it is not met (experiments/2026-12-17_strategies/README.md)."""
     _compare(ellipsoid, 6, -5.0, 5.0, 1e-6, 1e-12, 8.0)
 
 

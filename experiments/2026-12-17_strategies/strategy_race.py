@@ -1,8 +1,8 @@
 """Strategies raced to the same optimum: evaluations and wall time to within a
 tolerance of the best-known fitness, over seeds; and what the gradient polish adds to each best.
 
-Usage: python scripts/strategy_race.py [CONFIG] [--seeds 5] [--entry ga:512:100 ...]
-           [--tol 0.1] [--polish 20] [--best-known F] [--csv docs/strategies_DATE.csv]
+Usage: python experiments/2026-12-17_strategies/strategy_race.py [CONFIG] [--seeds 5] [--entry ga:512:100 ...]
+           [--tol 0.1] [--polish 20] [--best-known F] [--csv runs/strategies_DATE.csv]
 
 Each `--entry STRATEGY:POP:GENS` compiles its search once (kernel.build) and runs it for every
 seed with the plateau rule off, so each run goes to its ceiling; the history gives the best
@@ -110,7 +110,7 @@ def main(argv: list[str] | None = None) -> int:
         help="the target (default: the best-known file's where the problem and step are its, else the best run's)",
     )
     ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--csv", default=f"docs/strategies_{datetime.date.today().isoformat()}.csv")
+    ap.add_argument("--csv", default=f"runs/strategies_{datetime.date.today().isoformat()}.csv")
     a = ap.parse_args(argv)
     entries = a.entry or ["ga:512:100", "cmaes:64:400", "cmaes:512:100"]
     rows = [r for e in entries for r in race(a.config, a.set, e, list(range(a.seeds)))]

@@ -1,4 +1,4 @@
-"""Does any geometry reading hold the wrist's cock under the paper's onsets? (docs/open_elements.md,
+"""Does any geometry reading hold the wrist's cock under the paper's onsets? (experiments/2026-12-17_open_elements/README.md,
 "Which readings hold the wrist under the paper's onsets").
 
 The paper's optimum starts `M_Torso` at 0 s and `M_Shoulder` at 0.07 s, both "active for the entire
@@ -15,7 +15,7 @@ wrist's hinge and the torso's axis `Tz` at the top, and the hub's height at the 
 address: `model.HUB_HEIGHT_M`). A reading that does not build is a row with its
 one-line reason.
 
-Usage: python scripts/wrist_hold.py --grid KEY=V1,V2,... [--grid ...] [--set KEY=VALUE ...]
+Usage: python experiments/2026-12-17_open_elements/wrist_hold.py --grid KEY=V1,V2,... [--grid ...] [--set KEY=VALUE ...]
        [--genes 8 numbers] [--step rk4:0.001] [--until 0.16] [--workers 2] [--out wrist_hold.csv]
 """
 

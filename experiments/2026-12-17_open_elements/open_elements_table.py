@@ -1,6 +1,6 @@
-"""Markdown table of scripts/open_elements.py's CSVs (docs/open_elements.md).
+"""Markdown table of experiments/2026-12-17_open_elements/open_elements.py's CSVs (experiments/2026-12-17_open_elements/README.md).
 
-Usage: python scripts/open_elements_table.py docs/open_elements/*.csv
+Usage: python experiments/2026-12-17_open_elements/open_elements_table.py experiments/2026-12-17_open_elements/*.csv
 """
 
 from __future__ import annotations
@@ -49,5 +49,5 @@ def main(paths: list[str]) -> int:
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("csv", nargs="+", help="scripts/open_elements.py's CSVs")
+    parser.add_argument("csv", nargs="+", help="experiments/2026-12-17_open_elements/open_elements.py's CSVs")
     raise SystemExit(main(parser.parse_args().csv))

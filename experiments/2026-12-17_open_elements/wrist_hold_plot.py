@@ -1,8 +1,8 @@
-"""The picture of scripts/wrist_hold.py's grid: each built reading's wrist hinge angle to `Tz` at
+"""The picture of experiments/2026-12-17_open_elements/wrist_hold.py's grid: each built reading's wrist hinge angle to `Tz` at
 the top against the wrist's smallest included angle up to 0.16 s under the paper's onsets, coloured
-by the top arm's elevation; the default reading marked (docs/open_elements.md).
+by the top arm's elevation; the default reading marked (experiments/2026-12-17_open_elements/README.md).
 
-Usage: python scripts/wrist_hold_plot.py wrist_hold.csv [--out docs/wrist_hold_DATE.png]
+Usage: python experiments/2026-12-17_open_elements/wrist_hold_plot.py wrist_hold.csv [--out runs/wrist_hold_DATE.png]
 """
 
 import argparse
@@ -19,7 +19,7 @@ import numpy as np  # noqa: E402
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("csv")
-    ap.add_argument("--out", default=f"docs/wrist_hold_{datetime.date.today().isoformat()}.png")
+    ap.add_argument("--out", default=f"runs/wrist_hold_{datetime.date.today().isoformat()}.png")
     ap.add_argument("--default-hinge", type=float, default=36.72, help="the default reading's angle, deg")
     ap.add_argument("--default-wrist", type=float, default=14.14, help="its wrist's smallest angle, deg")
     a = ap.parse_args()

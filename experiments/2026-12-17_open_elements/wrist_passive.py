@@ -1,4 +1,4 @@
-"""What opens and closes the wrist through a swing (docs/open_elements.md, "What keeps the wrist
+"""What opens and closes the wrist through a swing (experiments/2026-12-17_open_elements/README.md, "What keeps the wrist
 cocked").
 
 The swing is re-simulated on the C engine with the report's integrator and step
@@ -11,7 +11,7 @@ is positive where it opens the wrist (raises `Q_Wrist`). The wrist's stops (`[pa
 default) are in none of the columns, so with a stop on the columns do not sum to the wrist's
 acceleration.
 
-Usage: python scripts/wrist_passive.py [best.json | -] [--set KEY=VALUE ...] [--every N]
+Usage: python experiments/2026-12-17_open_elements/wrist_passive.py [best.json | -] [--set KEY=VALUE ...] [--every N]
 (`-`: the config's own [timing], the default's optimum).
 """
 

@@ -1,11 +1,11 @@
 """Is there a swing near the optimum that passes the paper's checks?
 
-Usage: python scripts/checks_near_optimum.py [CONFIG] [--slack 1.0] [--best F] [--x0 G,G,...]
+Usage: python experiments/2026-12-17_open_elements/checks_near_optimum.py [CONFIG] [--slack 1.0] [--best F] [--x0 G,G,...]
            [--sigma 0.05] [--pop 16] [--gens 40] [--seed 0] [--weight 10] [--workers 2] [--out CSV]
            [--set KEY=VALUE ...] [--step rk4:0.001] [--speed --only CHECK ...]
 
 The speed objective ranks swings by Gx less their penalties; the paper's checks (checks.py) are not
-in it, and several swings of nearly equal fitness pass different checks (docs/open_elements.md,
+in it, and several swings of nearly equal fitness pass different checks (experiments/2026-12-17_open_elements/README.md,
 "The default's optima found by CMA-ES"). This script asks the converse question: searching the same
 eight genes (the four onsets and durations) by CMA-ES (swing_mjx/search/cmaes.py) from the config's
 [timing] (the default: `make run`'s optimum) or `--x0`, it minimises the checks' summed shortfall

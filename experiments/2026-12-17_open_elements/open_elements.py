@@ -1,10 +1,10 @@
 """The elements the paper leaves open, tested one at a time.
 
-Usage: python scripts/open_elements.py [CONFIG] --out DIR [--base NAME] [--pop P] [--gens G]
-           [--seed S] [--only VARIANT ...] [--csv docs/open_elements_BASE.csv]
+Usage: python experiments/2026-12-17_open_elements/open_elements.py [CONFIG] --out DIR [--base NAME] [--pop P] [--gens G]
+           [--seed S] [--only VARIANT ...] [--csv runs/open_elements_BASE.csv]
 
 For a base reading of the geometry (`BASES`: the default, or the text's hinge on round 7's best
-reading, docs/readings.md), runs `swing-mjx optimise` once per variant (`VARIANTS`: the base, then
+reading, experiments/2026-12-13_readings/README.md), runs `swing-mjx optimise` once per variant (`VARIANTS`: the base, then
 each open element changed alone), each in its own run directory under DIR (an existing one is read,
 not rerun, so a killed table resumes). Scores each optimum as the geometry search does
 (readings.score over the paper's checks) and writes one CSV row per variant: the keys it set, Gx,
@@ -23,7 +23,7 @@ from pathlib import Path
 
 from swing_mjx.studies import readings
 
-ROUND7_BEST = [  # docs/readings/round7_hinge0.csv, its best-scoring reading (57.2)
+ROUND7_BEST = [  # experiments/2026-12-13_readings/round7_hinge0.csv, its best-scoring reading (57.2)
     "geometry.wrist_axis_pose='address'",
     "geometry.wrist_axis_deg=0.0",
     "geometry.shoulder_axis_tilt_deg=59.94",
@@ -35,11 +35,11 @@ ROUND7_BEST = [  # docs/readings/round7_hinge0.csv, its best-scoring reading (57
     "geometry.ball_offset=[0.06207,0.0,0.0]",
 ]
 # Both bases hold the model's own 30 cm clamp behind the cpm: the default when these tables were made
-# (2026-12-17), which chose the fitter's 13 cm from them (docs/open_elements.md)
+# (2026-12-17), which chose the fitter's 13 cm from them (experiments/2026-12-17_open_elements/README.md)
 OLD_CLAMP = ["shaft.clamp_length=0.30"]
 BASES = {"default": OLD_CLAMP, "text_hinge": OLD_CLAMP + ROUND7_BEST}
 
-# One open element changed at a time (docs/open_elements.md says which sentence leaves each open).
+# One open element changed at a time (experiments/2026-12-17_open_elements/README.md says which sentence leaves each open).
 VARIANTS = {
     "base": [],
     "eccentric_none": ["muscles.eccentric_max=1.0"],

@@ -1,5 +1,5 @@
-"""Re-optimise the readings that hold the wrist (scripts/wrist_hold.py's CSV) with the paper's
-onsets held (docs/open_elements.md, "Which readings hold the wrist under the paper's onsets").
+"""Re-optimise the readings that hold the wrist (experiments/2026-12-17_open_elements/wrist_hold.py's CSV) with the paper's
+onsets held (experiments/2026-12-17_open_elements/README.md, "Which readings hold the wrist under the paper's onsets").
 
 Takes the rows of a wrist_hold.py CSV whose wrist stayed at or above `--min-wrist` deg up to 0.16 s
 and whose head crossed the ball's plane, nearest the ball first (with `--any`, crossed or not, the
@@ -10,7 +10,7 @@ compiled GA over readings x population) with the config's `optimiser.onset_fixed
 `--set 'optimiser.onset_fixed=[0.0,0.07,0.17,0.16]'`), then writes each reading's optimum with every
 measure of checks.TARGETS and its score.
 
-Usage: python scripts/wrist_hold_search.py wrist_hold.csv [--min-wrist 50] [--top 64] [--pop 64]
+Usage: python experiments/2026-12-17_open_elements/wrist_hold_search.py wrist_hold.csv [--min-wrist 50] [--top 64] [--pop 64]
        [--gens 30] [--seed 0] [--set KEY=VALUE ...] [--only KEY=V1,V2 ...]
        [--at-least KEY=V ...] [--any] [--human] [--out wrist_hold_search.csv]
 """

@@ -1,6 +1,6 @@
-"""The sequel's table (docs/sequel.md) from a finished `swing-mjx sweep configs/sequel.toml` run.
+"""The sequel's table (experiments/2026-12-17_sequel/README.md) from a finished `swing-mjx sweep configs/sequel.toml` run.
 
-    .venv/bin/python scripts/sequel_table.py runs/sequel > docs/sequel_table.md
+    .venv/bin/python experiments/2026-12-17_sequel/sequel_table.py runs/sequel > experiments/2026-12-17_sequel/table.md
 
 Per golfer and shaft: Gx, the dynamic loft, the face angle at impact (the sequel's "dynamic close",
 closed negative), the shaft's own term in Gx (contributions.py), the deflections at impact and the
