@@ -109,3 +109,39 @@ def test_every_figure_and_data_file_in_docs_is_dated():
         and p.name != "results_summary.json"
     ]
     assert not undated, undated
+
+
+def _readme_commands() -> list[list[str]]:
+    """Each `swing-mjx ...` the README's command table names (its first column), its placeholders
+    filled and its optional parts in: CONFIG a config, D and RUN folders."""
+    fill = {"CONFIG": "configs/quick.toml", "D": "runs/x", "RUN": "runs/x"}
+    out = []
+    for line in (ROOT / "README.md").read_text().splitlines():
+        if not line.startswith("| `swing-mjx "):
+            continue
+        for one in re.findall(r"`([^`]+)`", line.split(" | ")[0]):
+            words = one.replace("[", " ").replace("]", " ").replace("...", " ").split()
+            words = words[1:] if words[0] == "swing-mjx" else words
+            out.append([fill.get(w, w) for w in words])
+    return out
+
+
+def test_every_command_key_and_make_target_the_readme_names_exists():
+    """The README's commands parse as the CLI reads them (each subcommand and flag as written),
+    every `make X` is a target of the Makefile, and every config key it names in backticks is one
+    of the schema's."""
+    from swing_mjx import cli, config
+
+    commands = _readme_commands()
+    assert len(commands) >= 12
+    parser = cli._parser()
+    for argv in commands:
+        parser.parse_args(argv)  # an unknown subcommand or flag exits 2
+    text = (ROOT / "README.md").read_text()
+    targets = set(re.findall(r"^([a-z-]+):", (ROOT / "Makefile").read_text(), re.M))
+    named = set(re.findall(r"`?make ([a-z-]+)", text))
+    assert named and named <= targets, named - targets
+    sections = config.sections(config.Config())
+    keys = {f"{s}.{k}" for s, sec in sections.items() for k in config.keys(sec)}
+    cited = {k for k in re.findall(r"`([a-z_]+\.[a-z_]+)`", text) if k.split(".")[0] in sections}
+    assert cited and cited <= keys, cited - keys
