@@ -70,7 +70,9 @@ STUDIES = (
         ("sweep", "configs/shaft_sweep.toml"),
         9.3,
     ),
-    Study("sequel", "the sequel's three golfers by five shafts", ("sweep", "configs/sequel.toml"), None),
+    # its searches' own clocks: about 17 min for the 12 flexible points and 3 for the rigid ones,
+    # beside other work (2026-12-25; the wall time over its four starts was longer)
+    Study("sequel", "the sequel's three golfers by five shafts", ("sweep", "configs/sequel.toml"), 21.0),
     Study("carry", "the carry objective", ("optimise", "configs/carry.toml"), 6.7),
 )
 QUICK_RUN = (
