@@ -1,7 +1,9 @@
 """One swing re-simulated on MuJoCo's C engine for its report: the search's own step beside the
-report's accuracy (`sim.report_integrator`, `sim.report_dt`), with where its clubhead speed came
-from (contributions.py) and the paper's checks (checks.py). `optimise`, `simulate` and every sweep
-point report through `analyse`, so their reports read alike.
+report's accuracy (`sim.report_integrator`, `sim.report_dt`), with every measure of its
+`Trajectory` (`measured`: where its clubhead speed came from, the paper's checks, the posture,
+the grip's load, the energy budget) and its timing's sensitivity. `optimise`, `simulate` and every
+sweep point report through `analyse`, so their reports read alike; this is where a report's cost
+is (the outputs only write it).
 """
 
 from __future__ import annotations
