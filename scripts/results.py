@@ -208,104 +208,85 @@ def _value(rep: dict, name: str) -> float:
     return float(rep["checks"][name]["value"])
 
 
-def paper_rows(best: dict, rigid: dict | None) -> list[list[str]]:
-    """The default run's swing against the paper's optimum (sec. 3, figs. 7-9) and the thesis's
-    rigid club: quantity, the paper's value, the run's, and its checks (docs/checks.md)."""
-    rep, v = best["report"], best["variables"]
+def _flags(passed: dict) -> str:
+    return ", ".join("pass" if x else "fail" for x in passed.values())
+
+
+def _pose_rows(rep: dict) -> list[list[str]]:
+    """The address and the impact, and the clubhead's velocity and where it came from."""
     pos = rep["posture"]
     ad, im = pos["address"]["values"], pos["impact"]["values"]
     gx, gy, gz = rep["clubhead_velocity_mps"]
     split = {k: x[0] for k, x in rep["velocity_contribution_mps"].items()}
     order = ", ".join(f"{k} {x:.1f}" for k, x in sorted(split.items(), key=lambda kv: -kv[1]))
-    onsets = [v[f"onset_{j}"] for j in ("torso", "shoulder", "arm", "wrist")]
-    burst = 1000 * v["duration_wrist"]
-    onset_cell = ", ".join(f"{t:.3f}" for t in onsets) + f" (`M_Wrist` for {burst:.0f} ms)"
-    pk, pl, d = rep["peak_torque_nm"], rep["swing_plane_deg"], rep["shaft_deflection_cm"]
-    sens = rep.get("timing_sensitivity") or {}
-    rows = [
-        [
-            "the address: hub, lie, ball out",
-            "a 1.83 m golfer",
-            f"{ad['hub_height_m']:.2f} m, {ad['lie_deg']:.1f} deg, {ad['ball_out_m']:.2f} m",
-            ", ".join("pass" if x else "fail" for x in pos["address"]["pass"].values()),
-        ],
-        [
-            "at impact: butt up, shaft below horizontal, the head's rise after the top",
-            "-",
-            f"{im['butt_height_m']:.2f} m, {im['shaft_below_horizontal_deg']:.1f} deg, {im['head_rise_m']:.3f} m",
-            ", ".join("pass" if x else "fail" for x in pos["impact"]["pass"].values()),
-        ],
-        [
-            "Gx, Gy, Gz at impact (m/s)",
-            "41.9, -7.2, +6.1",
-            f"{gx:.1f}, {gy:+.1f}, {gz:+.1f}",
-            _passes(rep, "gx_mps", "gy_mps", "gz_mps"),
-        ],
+    address = f"{ad['hub_height_m']:.2f} m, {ad['lie_deg']:.1f} deg, {ad['ball_out_m']:.2f} m"
+    impact = (
+        f"{im['butt_height_m']:.2f} m, {im['shaft_below_horizontal_deg']:.1f} deg, {im['head_rise_m']:.3f} m"
+    )
+    return [
+        ["the address: hub, lie, ball out", "a 1.83 m golfer", address, _flags(pos["address"]["pass"])],
+        ["at impact: butt up, shaft below horizontal, the head's rise after the top", "-", impact, _flags(pos["impact"]["pass"])],
+        ["Gx, Gy, Gz at impact (m/s)", "41.9, -7.2, +6.1", f"{gx:.1f}, {gy:+.1f}, {gz:+.1f}",
+         _passes(rep, "gx_mps", "gy_mps", "gz_mps")],
         ["where Gx comes from (m/s)", 'the wrist "minor"', order, _passes(rep, "wrist_share")],
-        [
-            "the club's roll about the arm, top to impact",
-            "about 90 deg",
-            f"{_value(rep, 'club_roll_deg'):.1f} deg",
-            _passes(rep, "club_roll_deg"),
-        ],
-        [
-            "onsets torso, shoulder, arm, wrist (s)",
-            "0, 0.07, 0.17, 0.16",
-            onset_cell,
-            _passes(rep, "onset_sequence_s"),
-        ],
-        [
-            "peak torques torso, shoulder (N m)",
-            "136, 85",
-            f"{pk['torso']:.0f}, {pk['shoulder']:.0f}",
-            _passes(rep, "torque_torso_nm", "torque_shoulder_nm"),
-        ],
-        [
-            "swing plane max, at impact (deg)",
-            "165, 130",
-            f"{pl['max']:.1f}, {pl['at_impact']:.1f}",
-            _passes(rep, "plane_max_deg", "plane_at_impact_deg"),
-        ],
-        [
-            "toe-up max, toe at impact (cm)",
-            "7.3, -2.1",
-            f"{d['toe_max']:.1f}, {d['toe_at_impact']:.1f}",
-            _passes(rep, "toe_max_cm", "toe_at_impact_cm"),
-        ],
-        [
-            "lag max (cm), its time before impact",
-            "-4.0, 40 ms",
-            f"{d['lead_lag_min']:.1f}, {_value(rep, 'lag_max_before_impact_ms'):.0f} ms",
-            _passes(rep, "lag_max_cm", "lag_max_before_impact_ms"),
-        ],
+    ]  # fmt: skip
+
+
+def _swing_rows(rep: dict, v: dict) -> list[list[str]]:
+    """The club's roll, the onsets, the peak torques, the plane and the shaft's deflections."""
+    onsets = [v[f"onset_{j}"] for j in ("torso", "shoulder", "arm", "wrist")]
+    onset_cell = (
+        ", ".join(f"{t:.3f}" for t in onsets) + f" (`M_Wrist` for {1000 * v['duration_wrist']:.0f} ms)"
+    )
+    pk, pl, d = rep["peak_torque_nm"], rep["swing_plane_deg"], rep["shaft_deflection_cm"]
+    lag = f"{d['lead_lag_min']:.1f}, {_value(rep, 'lag_max_before_impact_ms'):.0f} ms"
+    return [
+        ["the club's roll about the arm, top to impact", "about 90 deg", f"{_value(rep, 'club_roll_deg'):.1f} deg",
+         _passes(rep, "club_roll_deg")],
+        ["onsets torso, shoulder, arm, wrist (s)", "0, 0.07, 0.17, 0.16", onset_cell, _passes(rep, "onset_sequence_s")],
+        ["peak torques torso, shoulder (N m)", "136, 85", f"{pk['torso']:.0f}, {pk['shoulder']:.0f}",
+         _passes(rep, "torque_torso_nm", "torque_shoulder_nm")],
+        ["swing plane max, at impact (deg)", "165, 130", f"{pl['max']:.1f}, {pl['at_impact']:.1f}",
+         _passes(rep, "plane_max_deg", "plane_at_impact_deg")],
+        ["toe-up max, toe at impact (cm)", "7.3, -2.1", f"{d['toe_max']:.1f}, {d['toe_at_impact']:.1f}",
+         _passes(rep, "toe_max_cm", "toe_at_impact_cm")],
+        ["lag max (cm), its time before impact", "-4.0, 40 ms", lag, _passes(rep, "lag_max_cm", "lag_max_before_impact_ms")],
         ["lead at impact (cm)", "+4.0", f"{d['lead_at_impact']:+.1f}", _passes(rep, "lead_at_impact_cm")],
-        [
-            "the paper's checks; penalties; fitness by the report (the search's)",
-            "-",
-            f"{rep['checks_passed']}; {sum(rep['penalties'].values()):.2f} m/s; {rep['fitness']:.2f} ({best['fitness']:.2f})",
-            "-",
-        ],
-    ]
+    ]  # fmt: skip
+
+
+def _run_rows(best: dict, rigid: dict | None) -> list[list[str]]:
+    """The run's checks and fitness, its timing's sensitivity and the rigid club's gap."""
+    rep = best["report"]
+    pens = sum(rep["penalties"].values())
+    rows = [["the paper's checks; penalties; fitness by the report (the search's)", "-",
+             f"{rep['checks_passed']}; {pens:.2f} m/s; {rep['fitness']:.2f} ({best['fitness']:.2f})", "-"]]  # fmt: skip
+    sens = rep.get("timing_sensitivity")
     if sens:
+        worst = f"{sens['worst_loss']:.2f} m/s ({sens['worst_gene']} {sens['worst_shift_ms']:+g} ms)"
         rows.append(
             [
                 "one gene moved 1 ms: the worst loss, the median",
                 "-",
-                f"{sens['worst_loss']:.2f} m/s ({sens['worst_gene']} {sens['worst_shift_ms']:+g} ms), {sens['median_loss']:.2f}",
+                f"{worst}, {sens['median_loss']:.2f}",
                 "-",
             ]
         )
     if rigid is not None:
-        gap = rep["fitness"] - rigid["report"]["fitness"]
-        rows.append(
-            [
-                "re-optimised with a rigid club (the same pipeline and seed)",
-                "the thesis: 1.87 m/s slower",
-                f"{rigid['report']['fitness']:.2f} m/s by the report, {gap:.2f} slower; {rigid['report']['checks_passed']}",
-                "pass" if gap <= 2.0 else "fail",
-            ]
-        )
+        r = rigid["report"]
+        gap = rep["fitness"] - r["fitness"]
+        cell = f"{r['fitness']:.2f} m/s by the report, {gap:.2f} slower; {r['checks_passed']}"
+        rows.append(["re-optimised with a rigid club (the same pipeline and seed)", "the thesis: 1.87 m/s slower",
+                     cell, "pass" if gap <= 2.0 else "fail"])  # fmt: skip
     return rows
+
+
+def paper_rows(best: dict, rigid: dict | None) -> list[list[str]]:
+    """The default run's swing against the paper's optimum (sec. 3, figs. 7-9) and the thesis's
+    rigid club: quantity, the paper's value, the run's, and its checks (docs/checks.md)."""
+    return (
+        _pose_rows(best["report"]) + _swing_rows(best["report"], best["variables"]) + _run_rows(best, rigid)
+    )
 
 
 def render_paper(summaries: list[dict]) -> str:
