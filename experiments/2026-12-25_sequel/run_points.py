@@ -8,7 +8,7 @@ A point is a golfer (configs/sequel.toml's: a Tm scale with a rate of torque dev
 shaft; each runs into `OUT/GOLFER_SHAFT_sSEED/` with `--set optimiser.seed=SEED`. POINTS is in the
 order the runs go: the fast golfer's flexible, stiff and rigid clubs and its regular shaft first (the
 thesis's 52.94 m/s and -1.87 m/s), then the medium golfer's flexible and stiff shafts (its dynamic
-loft). A run directory whose `best.json` exists is done and skipped; an unfinished one resumes from
+loft) and its regular one (the default problem). A run directory whose `best.json` exists is done and skipped; an unfinished one resumes from
 its checkpoint (`optimise --continue`), so the whole is resumed by rerunning the same command.
 table.py turns the run directories into the table.
 """
@@ -28,7 +28,15 @@ GOLFERS = {
     "fast": ["timing.tm_scale=1.2", "muscles.tau_act_scale=0.8"],
 }
 SHAFTS = ("L", "R", "X", "rigid")
-POINTS = (("fast", "L"), ("fast", "X"), ("fast", "rigid"), ("fast", "R"), ("medium", "L"), ("medium", "X"))
+POINTS = (
+    ("fast", "L"),
+    ("fast", "X"),
+    ("fast", "rigid"),
+    ("fast", "R"),
+    ("medium", "L"),
+    ("medium", "X"),
+    ("medium", "R"),  # the default problem: its seed 0 is make run's own
+)
 
 
 def run_dir(out: Path, golfer: str, shaft: str, seed: int) -> Path:
