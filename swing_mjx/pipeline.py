@@ -88,7 +88,7 @@ def finish(
     prob: problem.Problem, res: run.SearchResult, rd: rundir.RunDir | None, log: Callable[[str], None]
 ) -> RunResult:
     """After the search: the polish, the report of the optimum re-simulated, the result record and,
-    with `out`, the run's files (the result last)."""
+    with a run directory `rd`, the run's files (the result last)."""
     best, fitness = res.best_x, float(res.best_f)
     polish = _polish(prob, best, log)
     if polish is not None and polish["improved"]:

@@ -58,13 +58,22 @@ def _in(lo: float, hi: float) -> Rule:
     return Rule(lambda v: lo <= v <= hi, f"from {lo:g} to {hi:g}")
 
 
-def _f(default: Any, unit: str, check=None, of: type | None = None, source: str | None = None) -> Any:
+def _f(
+    default: Any,
+    unit: str,
+    check=None,
+    of: type | None = None,
+    source: str | None = None,
+    record: bool = False,
+) -> Any:
     """A config field: its default (lists become tuples), unit and range check; `of=str` for a
     list of strings whose default is empty; `source`: where a physical constant's value comes from
-    (`config --list` shows it beside the unit)."""
+    (`config --list` shows it beside the unit); `record`: the default is the config of record's
+    (`_r`)."""
     if isinstance(default, list):
         default = tuple(default)
-    return field(default=default, metadata={"unit": unit, "check": check, "of": of, "source": source})
+    meta = {"unit": unit, "check": check, "of": of, "source": source, "record": record}
+    return field(default=default, metadata=meta)
 
 
 _held = Rule(
@@ -97,9 +106,7 @@ def _r(key: str, unit: str, check=None, of: type | None = None) -> Any:
                 f"the config of record '{RECORD}' has no '{key}': every research choice is set there"
             )
         node = node[part]
-    default = tuple(node) if isinstance(node, list) else node
-    meta = {"unit": unit, "check": check, "of": of, "source": None, "record": True}
-    return field(default=default, metadata=meta)
+    return _f(node, unit, check, of, record=True)
 
 
 PAPER_TABLE_1 = "MacKenzie & Sprigings 2009, Table 1"

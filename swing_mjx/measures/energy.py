@@ -93,7 +93,7 @@ def budget(traj: Trajectory, passive: config.Passive) -> dict | None:
     if traj.t_impact is None:
         return None
     m, rows, qpos, qvel, t_impact = traj.built.mj, traj.rows, traj.qpos, traj.qvel, traj.t_impact
-    t = rows[:, COL["t"]]
+    t = traj.times
     k, alpha = contributions.bracket(t, t_impact)
     e, w = (
         states(m, qpos[: k + 1], qvel[: k + 1]),

@@ -29,7 +29,3 @@ class Trajectory:
     def times(self) -> np.ndarray:
         """Each sample's time (s)."""
         return self.rows[:, COL["t"]]
-
-    def at_impact(self, t_impact: float | None) -> Trajectory:
-        """The same samples with `t_impact` as the time of impact (None: no impact)."""
-        return Trajectory(self.built, self.rows, self.qpos, self.qvel, t_impact)
