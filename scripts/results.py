@@ -180,7 +180,7 @@ def summary(s: Study, d: Path) -> dict | None:
         fit = [float(r["fitness"]) for r in rows]
         cell = f"{len(rows)} points: fitness {min(fit):.2f} to {max(fit):.2f}"
         return {"study": s.name, "what": s.what, "result": cell, **_provenance(d, d / rundir.SWEEP)}
-    best = json.loads((d / rundir.BEST).read_text())
+    best = rundir.read_result(d / rundir.BEST)
     rep = best["report"]
     if best.get("objective") == "validate":
         rmse = rep.get("rmse_deg") or {}
@@ -195,7 +195,7 @@ def summary(s: Study, d: Path) -> dict | None:
     out = {"study": s.name, "what": s.what, "result": cell, **_provenance(d, d / rundir.BEST)}
     if s.name == "default" and rep.get("impact") and "posture" in rep:
         rigid = d.parent / "rigid" / rundir.BEST
-        out["paper"] = paper_rows(best, json.loads(rigid.read_text()) if rigid.is_file() else None)
+        out["paper"] = paper_rows(best, rundir.read_result(rigid) if rigid.is_file() else None)
     return out
 
 
