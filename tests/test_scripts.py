@@ -4,6 +4,7 @@ experiments/README.md, the one index, lists every file of both folders."""
 from __future__ import annotations
 
 import contextlib
+import importlib.util
 import io
 import json
 import re
@@ -127,3 +128,31 @@ def test_a_results_table_is_written_from_run_directories(tiny_cli_run, tmp_path)
     assert ("| Gx, Gy, Gz at impact (m/s) | 41.9, -7.2, +6.1 |" in paper) == ("paper" in rows[0])
     check = ["table", "--check", "--store", str(store), "--readme", str(readme), "--page", str(page)]
     assert results.main(check) == 0
+
+
+def test_the_sequels_table_is_written_from_its_run_directories(tiny_cli_run, tmp_path):
+    """experiments/2026-12-25_sequel/table.py on a folder holding one finished run: that point's
+    row has the run's fitness and provenance, the other points are named as not run yet, and a
+    sweep folder without its table is refused in one line."""
+    import shutil
+
+    folder = ROOT / "experiments/2026-12-25_sequel"
+    sys.path.insert(0, str(folder))
+    try:
+        spec = importlib.util.spec_from_file_location("sequel_table", folder / "table.py")
+        table = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(table)
+    finally:
+        sys.path.remove(str(folder))
+    shutil.copytree(tiny_cli_run[1], tmp_path / "medium_R_s0")
+    best = json.loads((tmp_path / "medium_R_s0" / "best.json").read_text())
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        assert table.main([str(tmp_path)]) == 0
+    text = printed.getvalue()
+    row = next(line for line in text.splitlines() if line.startswith("| medium | R |"))
+    assert f"{float(best['report'].get('fitness', best['fitness'])):.2f}" in row and "not run yet" in row
+    assert "1 run of " in text and "medium L" in text.split("Not run yet:")[1].splitlines()[0]
+    with pytest.raises(SystemExit) as stop:
+        table.main([str(tmp_path), "--sweep", str(tmp_path)])
+    assert stop.value.code == 2

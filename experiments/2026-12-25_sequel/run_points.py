@@ -1,16 +1,19 @@
 """Re-optimise `make run`'s pipeline (configs/paper.toml: the restarts, the polish, the report) at
-the sequel's points that the thesis gives numbers for, from two seeds, one run directory each:
+the sequel's points, from two seeds, one run directory each:
 
-    python experiments/2026-12-25_sequel/run_points.py --out runs/sequel_thesis          # all
+    python experiments/2026-12-25_sequel/run_points.py --out runs/sequel_thesis          # the thesis's points
+    python experiments/2026-12-25_sequel/run_points.py --out runs/sequel_thesis --points all
     python experiments/2026-12-25_sequel/run_points.py --out runs/sequel_thesis --seeds 0
 
 A point is a golfer (configs/sequel.toml's: a Tm scale with a rate of torque development) and a
-shaft; each runs into `OUT/GOLFER_SHAFT_sSEED/` with `--set optimiser.seed=SEED`. POINTS is in the
-order the runs go: the fast golfer's flexible, stiff and rigid clubs and its regular shaft first (the
-thesis's 52.94 m/s and -1.87 m/s), then the medium golfer's flexible and stiff shafts (its dynamic
-loft) and its regular one (the default problem). A run directory whose `best.json` exists is done and skipped; an unfinished one resumes from
-its checkpoint (`optimise --continue`), so the whole is resumed by rerunning the same command.
-table.py turns the run directories into the table.
+shaft; each runs into `OUT/GOLFER_SHAFT_sSEED/` with `--set optimiser.seed=SEED`. THESIS is the
+points the thesis gives numbers for, in the order the runs go: the fast golfer's flexible, stiff and
+rigid clubs and its regular shaft first (the thesis's 52.94 m/s and -1.87 m/s), then the medium
+golfer's flexible and stiff shafts (its dynamic loft) and its regular one (the default problem).
+`--points all` adds the rest of the sequel's 15 (configs/sequel.toml's three golfers by five
+shafts) after them. A run directory whose `best.json` exists is done and skipped; an unfinished one
+resumes from its checkpoint (`optimise --continue`), so the whole is resumed by rerunning the same
+command. table.py turns the run directories into the table.
 """
 
 from __future__ import annotations
@@ -22,13 +25,14 @@ import time
 from pathlib import Path
 
 CONFIG = "configs/paper.toml"
-# configs/sequel.toml's golfers (its `sweep.points`)
+# configs/sequel.toml's golfers (its `sweep.points`) and shafts (its `sweep.grid`)
 GOLFERS = {
+    "slow": ["timing.tm_scale=0.8", "muscles.tau_act_scale=1.25"],
     "medium": ["timing.tm_scale=1.0", "muscles.tau_act_scale=1.0"],
     "fast": ["timing.tm_scale=1.2", "muscles.tau_act_scale=0.8"],
 }
-SHAFTS = ("L", "R", "X", "rigid")
-POINTS = (
+SHAFTS = ("L", "R", "S", "X", "rigid")
+THESIS = (
     ("fast", "L"),
     ("fast", "X"),
     ("fast", "rigid"),
@@ -37,6 +41,7 @@ POINTS = (
     ("medium", "X"),
     ("medium", "R"),  # the default problem: its seed 0 is make run's own
 )
+POINTS = THESIS + tuple((g, s) for g in GOLFERS for s in SHAFTS if (g, s) not in THESIS)
 
 
 def run_dir(out: Path, golfer: str, shaft: str, seed: int) -> Path:
@@ -73,13 +78,13 @@ def main(argv=None) -> int:
     ap.add_argument("--seeds", default="0,1", help="comma-separated seeds (default: 0,1)")
     ap.add_argument(
         "--points",
-        default=",".join(f"{g}_{s}" for g, s in POINTS),
-        help="comma-separated GOLFER_SHAFT (default: the thesis's points, in POINTS' order)",
+        default=",".join(f"{g}_{s}" for g, s in THESIS),
+        help="comma-separated GOLFER_SHAFT, or `all` for the sequel's 15 (default: the thesis's points)",
     )
     a = ap.parse_args(argv)
     try:
         seeds = [int(s) for s in a.seeds.split(",")]
-        pts = [tuple(p.split("_")) for p in a.points.split(",")]
+        pts = list(POINTS) if a.points == "all" else [tuple(p.split("_")) for p in a.points.split(",")]
     except ValueError:
         ap.error(f"--seeds: comma-separated integers, not {a.seeds!r}")
     bad = [p for p in pts if len(p) != 2 or p[0] not in GOLFERS or p[1] not in SHAFTS]

@@ -1,17 +1,21 @@
-"""The sequel's points against the thesis, from run_points.py's run directories:
+"""The sequel's table against the thesis, from run_points.py's run directories (and, with
+`--sweep`, the whole sequel's sweep by `make results`):
 
-    python experiments/2026-12-25_sequel/table.py runs/sequel_thesis > experiments/2026-12-25_sequel/table.md
+    python experiments/2026-12-25_sequel/table.py runs/sequel_thesis --sweep runs/results/sequel > docs/sequel_table.md
 
-One row per golfer and shaft: each seed's report (fitness, clubhead speed, `Gx`, dynamic loft,
-face, kick, checks), the two seeds' difference in fitness (marked where it is over 0.1 m/s: the
-search did not reach one answer there), then the thesis's comparisons (MacKenzie 2005, Table
-3.1.2.1, as ../shared's notes quote it) beside the same quantities here, each from the better
-seed of its point. A point or seed not run yet is said to be.
+First where the runs come from (their dates, commits and CPU, from each run's provenance.json). Then
+one row per golfer and shaft that has a run: each seed's report (fitness, clubhead speed, `Gx`,
+dynamic loft, face, kick, checks) and the two seeds' difference in fitness (marked where it is over
+0.1 m/s: the search did not reach one answer there); the points not run yet are named below it.
+Then the thesis's comparisons (MacKenzie 2005, Table 3.1.2.1, as ../shared's notes quote it) beside
+the same quantities here, each from the better seed of its point. With `--sweep DIR`, the sweep's
+15 points (one seed, the sweep's own search) as a golfer-by-shaft grid.
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import sys
 from pathlib import Path
@@ -20,7 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import run_points  # noqa: E402  (this folder's own: POINTS, the run directories' names)
 
 AGREE = 0.1  # m/s: two seeds within this reached one answer (the thesis's resolution)
-ORDER = [("medium", s) for s in ("L", "R", "X")] + [("fast", s) for s in ("L", "R", "X", "rigid")]
+ORDER = [(g, s) for g in run_points.GOLFERS for s in run_points.SHAFTS]
 
 
 def read(out: Path, golfer: str, shaft: str, seed: int) -> dict | None:
@@ -70,6 +74,8 @@ def point_rows(runs: dict) -> list[str]:
     ]
     for g, s in ORDER:
         a, b = runs.get((g, s, 0)), runs.get((g, s, 1))
+        if a is None and b is None:
+            continue
         apart = "-" if a is None or b is None else f"{abs(a['fitness'] - b['fitness']):.2f}"
         if apart != "-" and float(apart) > AGREE:
             apart += " **apart**"
@@ -115,14 +121,81 @@ def thesis_rows(runs: dict) -> list[str]:
     ]
 
 
+def provenance(dirs: list[Path]) -> str:
+    """Where the runs come from: their dates, commits and CPU, from their provenance.json."""
+    seen = []
+    for d in dirs:
+        p = d / "provenance.json"
+        if p.is_file():
+            seen.append(json.loads(p.read_text())["runs"][-1])
+    if not seen:
+        return "no finished run yet"
+    days = sorted(r["date"][:10] for r in seen)
+    commits = sorted({r["git_commit"][:7] for r in seen})
+    cpus = sorted({r.get("cpu", {}).get("model", "?") for r in seen})
+    span = days[0] if days[0] == days[-1] else f"{days[0]} to {days[-1]}"
+    runs = f"{len(seen)} run" + ("s" if len(seen) > 1 else "")
+    return f"{runs} of {span}, commit {', '.join(commits)}, CPU {', '.join(cpus)}"
+
+
+def sweep_rows(sweep: Path) -> list[str]:
+    """The sweep's points as a golfer-by-shaft grid: fitness (clubhead speed) and status."""
+    with open(sweep / "sweep.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    scale = {v[0].split("=")[1]: g for g, v in run_points.GOLFERS.items()}
+    cell = {}
+    for r in rows:
+        hit = r.get("impact", "").lower() == "true"
+        speed = f"{float(r['clubhead_speed_mps']):.2f}" if hit and r.get("clubhead_speed_mps") else "-"
+        g = scale.get(str(float(r["timing.tm_scale"])), r["timing.tm_scale"])
+        cell[(g, r["shaft.flex"])] = f"{float(r['fitness']):.2f} ({speed}, {r['status']})"
+    head = "| golfer | " + " | ".join(run_points.SHAFTS) + " |"
+    lines = [head, "|---" * (len(run_points.SHAFTS) + 1) + "|"]
+    for g in run_points.GOLFERS:
+        lines.append(f"| {g} | " + " | ".join(cell.get((g, s), "-") for s in run_points.SHAFTS) + " |")
+    return lines
+
+
+def page(out: Path, runs: dict, sweep: Path | None) -> list[str]:
+    dirs = [run_points.run_dir(out, g, s, seed) for g, s, seed in runs if runs[(g, s, seed)]]
+    missing = [f"{g} {s}" for g, s in ORDER if runs[(g, s, 0)] is None and runs[(g, s, 1)] is None]
+    lines = [
+        "# The sequel on today's default, against the thesis",
+        "",
+        "Written by experiments/2026-12-25_sequel/table.py (its README says how it was asked and what",
+        "it found). Each point re-optimised by `make run`'s pipeline from seeds 0 and 1:",
+        f"{provenance(dirs)}.",
+        "",
+        *point_rows(runs),
+        "",
+        f"Not run yet: {', '.join(missing) or 'none'}.",
+        "",
+        *thesis_rows(runs),
+    ]
+    if sweep is not None:
+        lines += [
+            "",
+            "## The whole sequel at the sweep's budget, one seed",
+            "",
+            "`swing-mjx sweep configs/sequel.toml` (`make results`' sequel study: plain CMA-ES at",
+            f"64 x 300 from seed 0): {provenance([sweep])}. Each cell: fitness (clubhead speed, m/s; status).",
+            "",
+            *sweep_rows(sweep),
+        ]
+    return lines
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("out", type=Path, help="run_points.py's --out folder")
+    ap.add_argument("--sweep", type=Path, help="a finished `sweep configs/sequel.toml` directory")
     a = ap.parse_args(argv)
     if not a.out.is_dir():
         ap.error(f"no folder '{a.out}'")
+    if a.sweep is not None and not (a.sweep / "sweep.csv").is_file():
+        ap.error(f"no finished sweep in '{a.sweep}' (its sweep.csv)")
     runs = {(g, s, seed): read(a.out, g, s, seed) for g, s in ORDER for seed in (0, 1)}
-    print("\n".join(point_rows(runs) + [""] + thesis_rows(runs)))
+    print("\n".join(page(a.out, runs, a.sweep)))
     return 0
 
 
