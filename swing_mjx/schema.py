@@ -253,7 +253,7 @@ class Shaft:
 @dataclass(frozen=True)
 class Sim:
     # the search's step (integrator at dt): the record's is chosen by ranking the members as the
-    # report does (docs/step_ranking.md)
+    # report does (experiments/2026-12-16_step_ranking)
     dt: float = _r("sim.dt", "s", _pos)
     horizon: float = _f(0.40, "s", _pos)
     integrator: str = _r("sim.integrator", "euler/rk4/implicitfast", _one_of("euler", "rk4", "implicitfast"))
@@ -264,7 +264,7 @@ class Sim:
     # the CPU lowering of the batched evaluation (lowering.py): "auto" = on where jax runs on CPU
     lowering: str = _f("auto", "auto/on/off", _one_of("auto", "on", "off"))
     # the swing a command reports (simulate, the optimum of optimise/validate) is re-simulated on the
-    # C engine in float64 at this accuracy (the record's: docs/integrator_accuracy.md); the search
+    # C engine in float64 at this accuracy (the record's: experiments/2026-12-16_integrator_accuracy); the search
     # runs at `integrator` and `dt`
     report_integrator: str = _r(
         "sim.report_integrator", "euler/rk4/implicitfast", _one_of("euler", "rk4", "implicitfast")

@@ -6,7 +6,7 @@ For a few swings (the config's own timing, the synthetic golfer's true controls,
 dt = 12.5 us: Gx, Gy, Gz at impact (m/s), the shaft deflections at impact and their extremes (cm),
 and the impact time (ms). The cost column is the C step's time per simulated second (one core),
 RK4 paying four model evaluations per step. Usage:
-python experiments/2026-12-16_integrator_accuracy/integrator_accuracy.py [--out docs/integrator_accuracy_2026-12-16.csv] [best.json ...]
+python experiments/2026-12-16_integrator_accuracy/integrator_accuracy.py [--out experiments/2026-12-16_integrator_accuracy/integrator_accuracy_2026-12-16.csv] [best.json ...]
 """
 
 import argparse
@@ -48,7 +48,7 @@ def outcomes_of(cfg: config.Config, genes) -> tuple[dict, float]:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("best", nargs="*")
-    ap.add_argument("--out", default="docs/integrator_accuracy_2026-12-16.csv")
+    ap.add_argument("--out", default="experiments/2026-12-16_integrator_accuracy/integrator_accuracy_2026-12-16.csv")
     a = ap.parse_args()
     base = config.load()
     swings = {"config": controls.from_config(controls.Timing, base.timing)}

@@ -1,7 +1,7 @@
 """Which search step ranks swings as the report's RK4 does.
 
 Usage: python experiments/2026-12-16_step_ranking/step_ranking.py [CONFIG] [--members 128] [--sigma 0.005] [--seed 0]
-           [--out docs/step_ranking_2026-12-16.csv]   (prints a Markdown table)
+           [--out experiments/2026-12-16_step_ranking/step_ranking_2026-12-16.csv]   (prints a Markdown table)
 
 The reports are re-simulated with RK4 on MuJoCo's C engine, so the search's step only has to *rank*
 swings as that reference does. Two populations of the speed objective's genes: `random` (uniform in
@@ -93,7 +93,7 @@ def main() -> int:
     ap.add_argument("--members", type=int, default=128)
     ap.add_argument("--sigma", type=float, default=0.005, help="s: the spread of the near population")
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--out", default="docs/step_ranking_2026-12-16.csv")
+    ap.add_argument("--out", default="experiments/2026-12-16_step_ranking/step_ranking_2026-12-16.csv")
     a = ap.parse_args()
     cfg = config.load(a.config)
     ref_step = (cfg.sim.report_integrator, cfg.sim.report_dt)
