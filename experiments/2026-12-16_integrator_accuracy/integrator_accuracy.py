@@ -48,7 +48,9 @@ def outcomes_of(cfg: config.Config, genes) -> tuple[dict, float]:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("best", nargs="*")
-    ap.add_argument("--out", default="experiments/2026-12-16_integrator_accuracy/integrator_accuracy_2026-12-16.csv")
+    ap.add_argument(
+        "--out", default="experiments/2026-12-16_integrator_accuracy/integrator_accuracy_2026-12-16.csv"
+    )
     a = ap.parse_args()
     base = config.load()
     swings = {"config": controls.from_config(controls.Timing, base.timing)}
