@@ -11,7 +11,7 @@ points the thesis gives numbers for, in the order the runs go: the fast golfer's
 rigid clubs and its regular shaft first (the thesis's 52.94 m/s and -1.87 m/s), then the medium
 golfer's flexible and stiff shafts (its dynamic loft) and its regular one (the default problem).
 `--points all` adds the rest of the sequel's 15 (configs/sequel.toml's three golfers by five
-shafts) after them. A run directory whose `best.json` exists is done and skipped; an unfinished one
+shafts) after them, the medium golfer's first and the slow golfer's last. A run directory whose `best.json` exists is done and skipped; an unfinished one
 resumes from its checkpoint (`optimise --continue`), so the whole is resumed by rerunning the same
 command. table.py turns the run directories into the table.
 """
@@ -41,7 +41,8 @@ THESIS = (
     ("medium", "X"),
     ("medium", "R"),  # the default problem: its seed 0 is make run's own
 )
-POINTS = THESIS + tuple((g, s) for g in GOLFERS for s in SHAFTS if (g, s) not in THESIS)
+# then the rest of the sequel's 15: the paper's golfer first, the slow golfer last
+POINTS = THESIS + tuple((g, s) for g in ("medium", "fast", "slow") for s in SHAFTS if (g, s) not in THESIS)
 
 
 def run_dir(out: Path, golfer: str, shaft: str, seed: int) -> Path:
@@ -94,7 +95,7 @@ def main(argv=None) -> int:
         )
     a.out.mkdir(parents=True, exist_ok=True)
     log = lambda s: print(f"{time.strftime('%H:%M:%S')} {s}", flush=True)  # noqa: E731
-    rcs = [run_one(a.out, g, s, seed, log) for seed in seeds for g, s in pts]
+    rcs = [run_one(a.out, g, s, seed, log) for g, s in pts for seed in seeds]  # a point's seeds together
     return max(rcs, default=0)
 
 
