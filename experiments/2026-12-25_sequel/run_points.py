@@ -9,7 +9,9 @@ A point is a golfer (configs/sequel.toml's: a Tm scale with a rate of torque dev
 shaft; each runs into `OUT/GOLFER_SHAFT_sSEED/` with `--set optimiser.seed=SEED`. THESIS is the
 points the thesis gives numbers for, in the order the runs go: the fast golfer's flexible, stiff and
 rigid clubs and its regular shaft first (the thesis's 52.94 m/s and -1.87 m/s), then the medium
-golfer's flexible and stiff shafts (its dynamic loft) and its regular one (the default problem).
+golfer's flexible and extra stiff shafts and its regular one (the default problem), then the
+medium and fast golfers' stiff (S) shafts: the sequel's shafts are "flexible, regular, stiff, and
+completely rigid", here L, R, S and rigid (X was first run as the stiff one).
 `--points all` adds the rest of the sequel's 15 (configs/sequel.toml's three golfers by five
 shafts) after them, the medium golfer's first and the slow golfer's last. A run directory whose `best.json` exists is done and skipped; an unfinished one
 resumes from its checkpoint (`optimise --continue`), so the whole is resumed by rerunning the same
@@ -40,6 +42,8 @@ THESIS = (
     ("medium", "L"),
     ("medium", "X"),
     ("medium", "R"),  # the default problem: its seed 0 is make run's own
+    ("medium", "S"),  # the sequel's "stiff" shaft (X, extra stiff, was run first for it)
+    ("fast", "S"),
 )
 # then the rest of the sequel's 15: the paper's golfer first, the slow golfer last
 POINTS = THESIS + tuple((g, s) for g in ("medium", "fast", "slow") for s in SHAFTS if (g, s) not in THESIS)

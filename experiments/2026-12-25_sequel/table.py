@@ -83,41 +83,45 @@ def point_rows(runs: dict) -> list[str]:
     return lines
 
 
+def _pair(pick: dict, golfer: str, key: str, fmt: str) -> str:
+    """The flexible (L) and stiff (S) shafts' `key`, with the extra stiff (X) beside them."""
+    cells = []
+    for shaft in ("L", "S", "X"):
+        r = pick[(golfer, shaft)]
+        cells.append(f"{shaft} {'not run yet' if r is None else _f(r[key], fmt)}")
+    return ", ".join(cells)
+
+
+def _spread(pick: dict, golfer: str) -> str:
+    """The clubhead speed's spread over the flexible shafts that have run (L, R, S, X)."""
+    got = {s: pick[(golfer, s)] for s in ("L", "R", "S", "X") if pick[(golfer, s)] is not None}
+    speeds = {s: r["speed"] for s, r in got.items() if r["speed"] is not None}
+    if len(speeds) < 2:
+        return "not run yet"
+    lo, hi = min(speeds.values()), max(speeds.values())
+    return f"{hi - lo:.2f} over {', '.join(speeds)} (speed {lo:.2f} to {hi:.2f})"
+
+
 def thesis_rows(runs: dict) -> list[str]:
-    """The thesis's comparisons beside this model's, each point at its better seed."""
+    """The thesis's comparisons beside this model's, each point at its better seed. The sequel's
+    shafts are "flexible, regular, stiff, and completely rigid": here L, R, S and rigid; the X
+    shaft (extra stiff) is shown beside the stiff one."""
     pick = {(g, s): best_of(runs, g, s) for g, s in ORDER}
-
-    def diff(key: str, a: tuple, b: tuple, fmt: str = "+.2f") -> str:
-        x, y = pick[a], pick[b]
-        if x is None or y is None or x[key] is None or y[key] is None:
-            return "not run yet"
-        return format(x[key] - y[key], fmt)
-
-    def spread(golfer: str) -> str:
-        vals = [pick[(golfer, s)] for s in ("L", "R", "X")]
-        if any(v is None or v["speed"] is None for v in vals):
-            return "not run yet"
-        sp = [v["speed"] for v in vals]
-        return f"{max(sp) - min(sp):.2f} (speed {min(sp):.2f} to {max(sp):.2f})"
-
-    fl, fx = pick[("fast", "L")], pick[("fast", "X")]
-    ml, mx = pick[("medium", "L")], pick[("medium", "X")]
-    fast = "not run yet" if fl is None or fx is None else f"L {_f(fl['speed'])}, X {_f(fx['speed'])}"
-    loft = (
+    fr, fg = pick[("fast", "R")], pick[("fast", "rigid")]
+    rigid = (
         "not run yet"
-        if ml is None or mx is None
-        else f"X {_f(mx['loft'], '.2f')}, L {_f(ml['loft'], '.2f')} (the static loft 10.5 "
-        f"{_f(mx['loft_change'], '+.2f')} and {_f(ml['loft_change'], '+.2f')})"
+        if fr is None or fg is None or fr["speed"] is None or fg["speed"] is None
+        else f"{fg['speed'] - fr['speed']:+.2f}"
     )
     return [
         "| comparison | thesis | this model (each point's better seed) |",
         "|---|---|---|",
-        f"| fast golfer's clubhead speed, flexible (L) and stiff (X) shafts (m/s) | 52.94 and 52.94 | {fast} |",
-        f"| fast golfer, rigid club less the regular shaft, clubhead speed (m/s) | -1.87 | {diff('speed', ('fast', 'rigid'), ('fast', 'R'))} |",
-        f"| fast golfer, the flexible shafts' spread in clubhead speed (m/s) | within 0.1 | {spread('fast')} |",
-        f"| medium golfer, the flexible shafts' spread in clubhead speed (m/s) | within 0.1 | {spread('medium')} |",
-        f"| medium golfer's dynamic loft, stiff and flexible (deg) | 4.82 and 5.47 | {loft} |",
-        f"| fast golfer's kick at impact, L (m/s) | 10.51 | {'not run yet' if fl is None else _f(fl['kick'], '.1f')} |",
+        f"| fast golfer's clubhead speed, flexible (L) and stiff (S) shafts (m/s) | 52.94 and 52.94 | {_pair(pick, 'fast', 'speed', '.2f')} |",
+        f"| fast golfer, rigid club less the regular shaft, clubhead speed (m/s) | -1.87 | {rigid} |",
+        f"| fast golfer, the flexible shafts' spread in clubhead speed (m/s) | within 0.1 | {_spread(pick, 'fast')} |",
+        f"| medium golfer, the flexible shafts' spread in clubhead speed (m/s) | within 0.1 | {_spread(pick, 'medium')} |",
+        f"| medium golfer's dynamic loft, flexible (L) and stiff (S) (deg; the static loft 10.5) | 5.47 and 4.82 | {_pair(pick, 'medium', 'loft', '.2f')} |",
+        f"| fast golfer's kick at impact, flexible (L) and stiff (S) (m/s) | 10.51 and 9.55 | {_pair(pick, 'fast', 'kick', '.1f')} |",
     ]
 
 
