@@ -51,29 +51,29 @@ class Study:
 
 RIGID = ("--set", 'shaft.flex="rigid"')
 STUDIES = (
-    Study("default", "the default run (`make run`)", ("optimise", "configs/paper.toml"), 8.1),
+    Study("default", "the default run (`make run`)", ("optimise", "configs/paper.toml"), 8.3),
     Study(
-        "rigid", "the default re-optimised with a rigid club", ("optimise", "configs/paper.toml", *RIGID), 8.2
+        "rigid", "the default re-optimised with a rigid club", ("optimise", "configs/paper.toml", *RIGID), 7.0
     ),
     Study(
-        "flex_L", "... with the L shaft", ("optimise", "configs/paper.toml", "--set", 'shaft.flex="L"'), 12.4
+        "flex_L", "... with the L shaft", ("optimise", "configs/paper.toml", "--set", 'shaft.flex="L"'), 6.9
     ),
     Study(
-        "flex_X", "... with the X shaft", ("optimise", "configs/paper.toml", "--set", 'shaft.flex="X"'), 13.7
+        "flex_X", "... with the X shaft", ("optimise", "configs/paper.toml", "--set", 'shaft.flex="X"'), 7.7
     ),
     Study(
-        "validate", "the validation run on the synthetic golfer", ("validate", "configs/validate.toml"), 8.3
+        "validate", "the validation run on the synthetic golfer", ("validate", "configs/validate.toml"), 7.6
     ),
     Study(
         "shaft_sweep",
         "the flexes re-optimised at the sweep's budget",
         ("sweep", "configs/shaft_sweep.toml"),
-        9.3,
+        5.8,
     ),
-    # its searches' own clocks: about 17 min for the 12 flexible points and 3 for the rigid ones,
-    # beside other work (2026-12-25; the wall time over its four starts was longer)
-    Study("sequel", "the sequel's three golfers by five shafts", ("sweep", "configs/sequel.toml"), 21.0),
-    Study("carry", "the carry objective", ("optimise", "configs/carry.toml"), 6.7),
+    # the whole `make results` at 29e8d69 (2026-12-25): 73 min, the first six alone, the sequel and
+    # the carry beside one run at nice 19
+    Study("sequel", "the sequel's three golfers by five shafts", ("sweep", "configs/sequel.toml"), 16.9),
+    Study("carry", "the carry objective", ("optimise", "configs/carry.toml"), 12.6),
 )
 QUICK_RUN = (
     "--set",
