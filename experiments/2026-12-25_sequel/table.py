@@ -120,6 +120,7 @@ def thesis_rows(runs: dict) -> list[str]:
         f"| fast golfer, rigid club less the regular shaft, clubhead speed (m/s) | -1.87 | {rigid} |",
         f"| fast golfer, the flexible shafts' spread in clubhead speed (m/s) | within 0.1 | {_spread(pick, 'fast')} |",
         f"| medium golfer, the flexible shafts' spread in clubhead speed (m/s) | within 0.1 | {_spread(pick, 'medium')} |",
+        f"| slow golfer, the flexible shafts' spread in clubhead speed (m/s) | within 0.1 | {_spread(pick, 'slow')} |",
         f"| medium golfer's dynamic loft, flexible (L) and stiff (S) (deg; the static loft 10.5) | 5.47 and 4.82 | {_pair(pick, 'medium', 'loft', '.2f')} |",
         f"| fast golfer's kick at impact, flexible (L) and stiff (S) (m/s) | 10.51 and 9.55 | {_pair(pick, 'fast', 'kick', '.1f')} |",
     ]
