@@ -83,14 +83,21 @@ def test_every_research_record_says_whether_it_is_current():
         assert "**Status:**" in (ROOT / "experiments" / name / "README.md").read_text(), name
 
 
-def _results():
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("results", ROOT / "scripts/results.py")
+def _program(path: Path, name: str):
+    """A program of scripts/ or experiments/ as a module, its own folder importable while it loads."""
+    spec = importlib.util.spec_from_file_location(name, path)
     mod = importlib.util.module_from_spec(spec)
-    sys.modules["results"] = mod  # its dataclasses look their module up
-    spec.loader.exec_module(mod)
+    sys.modules[name] = mod  # a program's dataclasses look their module up
+    sys.path.insert(0, str(path.parent))
+    try:
+        spec.loader.exec_module(mod)
+    finally:
+        sys.path.remove(str(path.parent))
     return mod
+
+
+def _results():
+    return _program(ROOT / "scripts/results.py", "results")
 
 
 def test_the_readmes_results_table_is_what_the_stored_runs_give(capsys):
@@ -136,14 +143,7 @@ def test_the_sequels_table_is_written_from_its_run_directories(tiny_cli_run, tmp
     sweep folder without its table is refused in one line."""
     import shutil
 
-    folder = ROOT / "experiments/2026-12-25_sequel"
-    sys.path.insert(0, str(folder))
-    try:
-        spec = importlib.util.spec_from_file_location("sequel_table", folder / "table.py")
-        table = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(table)
-    finally:
-        sys.path.remove(str(folder))
+    table = _program(ROOT / "experiments/2026-12-25_sequel/table.py", "sequel_table")
     shutil.copytree(tiny_cli_run[1], tmp_path / "medium_R_s0")
     best = json.loads((tmp_path / "medium_R_s0" / "best.json").read_text())
     printed = io.StringIO()

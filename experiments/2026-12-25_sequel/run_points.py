@@ -13,9 +13,10 @@ golfer's flexible and extra stiff shafts and its regular one (the default proble
 medium and fast golfers' stiff (S) shafts: the sequel's shafts are "flexible, regular, stiff, and
 completely rigid", here L, R, S and rigid (X was first run as the stiff one).
 `--points all` adds the rest of the sequel's 15 (configs/sequel.toml's three golfers by five
-shafts) after them, the medium golfer's first and the slow golfer's last. A run directory whose `best.json` exists is done and skipped; an unfinished one
-resumes from its checkpoint (`optimise --continue`), so the whole is resumed by rerunning the same
-command. table.py turns the run directories into the table.
+shafts) after them, the medium golfer's first and the slow golfer's last. A run directory whose
+`best.json` exists is done and skipped; an unfinished one resumes from its checkpoint (`optimise
+--continue`), so the whole is resumed by rerunning the same command. table.py turns the run
+directories into the table.
 """
 
 from __future__ import annotations

@@ -15,10 +15,11 @@ the same quantities here, each from the better seed of its point. With `--sweep 
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import sys
 from pathlib import Path
+
+from swing_mjx import rundir
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import run_points  # noqa: E402  (this folder's own: POINTS, the run directories' names)
@@ -29,10 +30,10 @@ ORDER = [(g, s) for g in run_points.GOLFERS for s in run_points.SHAFTS]
 
 def read(out: Path, golfer: str, shaft: str, seed: int) -> dict | None:
     """A finished run's numbers, or None."""
-    p = run_points.run_dir(out, golfer, shaft, seed) / "best.json"
+    p = run_points.run_dir(out, golfer, shaft, seed) / rundir.BEST
     if not p.is_file():
         return None
-    b = json.loads(p.read_text())
+    b = rundir.read_result(p)
     r = b["report"]
     hit = bool(r.get("impact"))
     return {
@@ -94,8 +95,8 @@ def _pair(pick: dict, golfer: str, key: str, fmt: str) -> str:
 
 def _spread(pick: dict, golfer: str) -> str:
     """The clubhead speed's spread over the flexible shafts that have run (L, R, S, X)."""
-    got = {s: pick[(golfer, s)] for s in ("L", "R", "S", "X") if pick[(golfer, s)] is not None}
-    speeds = {s: r["speed"] for s, r in got.items() if r["speed"] is not None}
+    runs = {s: pick[(golfer, s)] for s in ("L", "R", "S", "X")}
+    speeds = {s: r["speed"] for s, r in runs.items() if r is not None and r["speed"] is not None}
     if len(speeds) < 2:
         return "not run yet"
     lo, hi = min(speeds.values()), max(speeds.values())
@@ -130,7 +131,7 @@ def provenance(dirs: list[Path]) -> str:
     """Where the runs come from: their dates, commits and CPU, from their provenance.json."""
     seen = []
     for d in dirs:
-        p = d / "provenance.json"
+        p = d / rundir.PROVENANCE
         if p.is_file():
             seen.append(json.loads(p.read_text())["runs"][-1])
     if not seen:
@@ -145,15 +146,16 @@ def provenance(dirs: list[Path]) -> str:
 
 def sweep_rows(sweep: Path) -> list[str]:
     """The sweep's points as a golfer-by-shaft grid: fitness (clubhead speed) and status."""
-    with open(sweep / "sweep.csv") as fh:
-        rows = list(csv.DictReader(fh))
-    scale = {v[0].split("=")[1]: g for g, v in run_points.GOLFERS.items()}
+    from swing_mjx.studies.sweeps import table as sweep_table  # the package's reader of sweep.csv
+
+    rows = sweep_table.read_csv(sweep / rundir.SWEEP)
+    scale = {float(v[0].split("=")[1]): g for g, v in run_points.GOLFERS.items()}
     cell = {}
     for r in rows:
-        hit = r.get("impact", "").lower() == "true"
-        speed = f"{float(r['clubhead_speed_mps']):.2f}" if hit and r.get("clubhead_speed_mps") else "-"
-        g = scale.get(str(float(r["timing.tm_scale"])), r["timing.tm_scale"])
-        cell[(g, r["shaft.flex"])] = f"{float(r['fitness']):.2f} ({speed}, {r['status']})"
+        hit = r.get("impact") is True and r.get("clubhead_speed_mps") is not None
+        speed = f"{r['clubhead_speed_mps']:.2f}" if hit else "-"
+        g = scale.get(float(r["timing.tm_scale"]), r["timing.tm_scale"])
+        cell[(g, r["shaft.flex"])] = f"{r['fitness']:.2f} ({speed}, {r['status']})"
     head = "| golfer | " + " | ".join(run_points.SHAFTS) + " |"
     lines = [head, "|---" * (len(run_points.SHAFTS) + 1) + "|"]
     for g in run_points.GOLFERS:
@@ -197,7 +199,7 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     if not a.out.is_dir():
         ap.error(f"no folder '{a.out}'")
-    if a.sweep is not None and not (a.sweep / "sweep.csv").is_file():
+    if a.sweep is not None and not (a.sweep / rundir.SWEEP).is_file():
         ap.error(f"no finished sweep in '{a.sweep}' (its sweep.csv)")
     runs = {(g, s, seed): read(a.out, g, s, seed) for g, s in ORDER for seed in (0, 1)}
     print("\n".join(page(a.out, runs, a.sweep)))
